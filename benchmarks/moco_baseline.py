@@ -73,13 +73,17 @@ def main() -> None:
     names = sol.joint_names
     initial = {n: float(tr["q"][0, names.index(n)]) for n in names}
     final = {n: float(tr["q"][-1, names.index(n)]) for n in names}
+    if "--weld" in sys.argv:  # the floating model with a WeldConstraint (did not finish in 50 min, see README)
+        where = {"model": str(paths["model"]), "foot": "foot",
+                 "foot_location": vec(data.oMi[foot_joint].translation).tolist()}
+    else:  # the same mechanism rooted at the foot: no kinematic constraint
+        where = {"model": str(paths["feet_rooted_model"])}
+    intervals = _intervals(task.solver.n_nodes)
     moco = opensim_tools.run(
-        "moco_lift", _log=True, model=str(paths["model"]), foot="foot",
-        foot_location=vec(data.oMi[foot_joint].translation).tolist(), forearm="forearm",
-        grip=vec(grip.placement.translation).tolist(), box_mass=task.motion.box_weight_N / GRAVITY_M_S2,
-        duration=task.motion.lift_time_s, intervals=_intervals(task.solver.n_nodes), bounds=bounds,
-        weights=weights, initial=initial, final=final, fixed={"mtp_extension": 0.0}, tolerance=task.solver.tol,
-        max_iterations=3000)
+        "moco_lift", _log=True, **where, forearm="forearm", grip=vec(grip.placement.translation).tolist(),
+        box_mass=task.motion.box_weight_N / GRAVITY_M_S2, duration=task.motion.lift_time_s, intervals=intervals,
+        bounds=bounds, weights=weights, initial=initial, final=final, fixed={"mtp_extension": 0.0},
+        tolerance=task.solver.tol, max_iterations=3000)
     mv, mc = _ipopt_sizes(moco["log"])
     print()
     print(f"{'':<10}{'variables':>10}{'constraints':>13}{'iterations':>12}{'wall s':>9}{'objective':>12}  status")

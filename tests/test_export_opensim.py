@@ -42,7 +42,9 @@ def test_mot_writer_refuses_bad_tables(tmp_path: Path) -> None:
 @pytest.fixture(scope="module", params=["ayoub1998_sagittal5_16kg", "subject8_2d"])
 def exported(request, tmp_path_factory):
     task = load_task(REPO / "pipelines" / f"{request.param}.toml")
-    task = dataclasses.replace(task, solver=dataclasses.replace(task.solver, compile=False, progress=False))
+    # the export is what is tested: node-only constraints (no between-node refinement) keep the solve short
+    task = dataclasses.replace(task, solver=dataclasses.replace(task.solver, compile=False, progress=False,
+                                                                refine=False))
     sol = predict(task)
     assert sol.success
     out = tmp_path_factory.mktemp(request.param) / "opensim"
@@ -105,6 +107,32 @@ def test_opensim_inverse_dynamics_reproduces_predicted_torques(exported) -> None
 
 
 @needs_opensim
+def test_feet_rooted_model_gives_the_same_joint_torques(exported) -> None:
+    """The sagittal10 model re-rooted at the foot (no pelvis coordinates, reversed leg joints): OpenSim inverse
+    dynamics on the same coordinates and loads gives the same joint torques as liftpin (the ground reaction now
+    acts on the welded root and changes nothing), within 1 N·m and 0.5 % of the peak."""
+    task, sol, out, paths = exported
+    if "feet_rooted_model" not in paths:
+        pytest.skip("the model's feet are welded already (sagittal5)")
+    text = paths["feet_rooted_model"].read_text()
+    assert "pelvis_tx" not in text and "<WeldJoint" in text
+    result = opensim_tools.run("inverse_dynamics", setup=str(paths["feet_rooted_id_setup"]))
+    assert result["ok"]
+    labels, predicted = _read_sto(paths["torques"])
+    time, osim = np.array(result["time"]), np.array(result["data"])
+    compared = 0
+    for j, label in enumerate(labels[1:], start=1):
+        if label.startswith("pelvis"):
+            assert label not in result["labels"]
+            continue
+        ours = np.interp(time, predicted[:, 0], predicted[:, j])
+        theirs = osim[:, result["labels"].index(label)]
+        assert np.abs(ours - theirs).max() < max(1.0, 0.005 * np.abs(ours).max()), label
+        compared += 1
+    assert compared == 7
+
+
+@needs_opensim
 def test_static_optimization_on_gait10dof18musc(shared_dir, tmp_path) -> None:
     """The 2D prediction drives OpenSim's gait10dof18musc: every target coordinate is mapped, static optimization
     runs over the lift, and the lifting extensors carry load."""
@@ -115,7 +143,8 @@ def test_static_optimization_on_gait10dof18musc(shared_dir, tmp_path) -> None:
 
     model = shared_dir / "external" / "opensim-models" / "gait10dof18musc.osim"
     task = load_task(REPO / "pipelines" / "subject8_2d.toml")
-    task = dataclasses.replace(task, solver=dataclasses.replace(task.solver, compile=False, progress=False))
+    task = dataclasses.replace(task, solver=dataclasses.replace(task.solver, compile=False, progress=False,
+                                                                refine=False))
     sol = predict(task)
     write_results(sol, task, tmp_path)
     res = muscle_forces(tmp_path, model, "gait10dof18musc")

@@ -95,12 +95,20 @@ def _boundary_checks(task, sol) -> None:
     for k, loc in ((0, task.start), (-1, task.end)):
         assert tr["box"][k, 0] == pytest.approx(loc.box_x_m, abs=1e-6)
         assert tr["box"][k, 1] - task.box.height_m / 2 == pytest.approx(loc.box_bottom_z_m, abs=1e-6)
-    # strength holds at every evaluation node (within IPOPT's tolerance)
-    for j, dof in enumerate(sol.strength_dofs):
-        tau = nodes["tau"][:, sol.joint_names.index(dof)]
-        assert np.all(tau <= nodes["tau_upper"][:, j] * (1 + 1e-6) + 1e-6)
-        assert np.all(tau >= nodes["tau_lower"][:, j] * (1 + 1e-6) - 1e-6)
-    assert np.all(nodes["grf"][:, 1] > 0)
+    # strength holds at every evaluation node (within IPOPT's tolerance) and, by the between-node refinement,
+    # on the 101-sample output grid too: no torque above its limit by more than 1e-6 relative
+    for grid in (nodes, tr):
+        for j, dof in enumerate(sol.strength_dofs):
+            tau = grid["tau"][:, sol.joint_names.index(dof)]
+            assert np.all(tau <= grid["tau_upper"][:, j] * (1 + 1e-6)), dof
+            assert np.all(tau >= grid["tau_lower"][:, j] * (1 + 1e-6)), dof
+    # ... and on the finer check grid (16 samples per node interval), every constraint within its tolerance
+    check = sol.check_grid
+    assert check["points"] >= 16 * (task.solver.n_nodes - 1) + 1
+    assert check["beyond_tolerance"] == []
+    for block in ("strength_upper", "strength_lower"):
+        assert check["max_excess_by_constraint"][block] <= 1e-6
+    assert np.all(nodes["grf"][:, 1] > 0) and np.all(tr["grf"][:, 1] > 0)
 
 
 def test_min_effort_10dof_is_physical(min_effort_10) -> None:
@@ -139,7 +147,7 @@ def test_static_start_and_end_are_symmetric_in_time(min_effort_10) -> None:
 
 def test_weaker_subject_lifts_less() -> None:
     """Maximum-weight prediction: W is inside the plausible range and falls with the strength percentile."""
-    task = _task("sagittal10")
+    task = _task("sagittal10", solver={"refine": False})  # the strength scaling is tested, nodes suffice
     strong = predict(task, reference_subject())
     weak = predict(task, Subject(**{**reference_subject().to_dict(), "strength_z": -1.0}))
     assert strong.success and weak.success

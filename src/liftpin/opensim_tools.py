@@ -104,20 +104,23 @@ def _static_optimization(setup: str) -> dict:
     return {"ok": bool(ok), "file": str(forces[-1]), "labels": labels, "time": time.tolist(), "data": data.tolist()}
 
 
-def _moco_lift(model: str, foot: str, foot_location: list[float], forearm: str, grip: list[float], box_mass: float,
-               duration: float, intervals: int, bounds: dict, weights: dict, initial: dict, final: dict,
-               fixed: dict, tolerance: float, max_iterations: int) -> dict:
-    """Torque-driven predictive lift in Moco on a liftpin-exported model (see benchmarks/moco_baseline.py)."""
+def _moco_lift(model: str, forearm: str, grip: list[float], box_mass: float, duration: float, intervals: int,
+               bounds: dict, weights: dict, initial: dict, final: dict, fixed: dict, tolerance: float,
+               max_iterations: int, foot: str | None = None, foot_location: list[float] | None = None) -> dict:
+    """Torque-driven predictive lift in Moco on a liftpin-exported model (see benchmarks/moco_baseline.py).
+    ``foot``/``foot_location``: weld that body to the ground with a WeldConstraint (for a floating model); a
+    feet-rooted model needs neither."""
     import time
 
     import numpy as np
     import opensim as osim
 
     m = osim.Model(model)
-    foot_body = m.getBodySet().get(foot)
-    weld = osim.WeldConstraint("weld_feet", m.getGround(), osim.Vec3(*foot_location), osim.Vec3(0, 0, 0), foot_body,
-                               osim.Vec3(0, 0, 0), osim.Vec3(0, 0, 0))
-    m.addConstraint(weld)
+    if foot is not None:
+        foot_body = m.getBodySet().get(foot)
+        weld = osim.WeldConstraint("weld_feet", m.getGround(), osim.Vec3(*foot_location), osim.Vec3(0, 0, 0),
+                                   foot_body, osim.Vec3(0, 0, 0), osim.Vec3(0, 0, 0))
+        m.addConstraint(weld)
     box = osim.Body("box", box_mass, osim.Vec3(0, 0, 0), osim.Inertia(1e-6, 1e-6, 1e-6))
     m.addBody(box)
     m.addJoint(osim.WeldJoint("box_weld", m.getBodySet().get(forearm), osim.Vec3(*grip), osim.Vec3(0, 0, 0),

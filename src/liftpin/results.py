@@ -109,6 +109,7 @@ def result_dict(sol: Solution, task: LiftTask) -> dict[str, object]:
         "peak_torque_strength_ratio": strength_ratios(sol, at_nodes=True),
         "peak_torque_strength_ratio_between_nodes": strength_ratios(sol, at_nodes=False),
         "evaluation_nodes": len(sol.node_trajectories["time"]),
+        "check_grid": sol.check_grid,
         "active_constraints": sol.active,
         "normalization": sol.normalization,
         "ergonomics": ergonomic_outputs(sol),

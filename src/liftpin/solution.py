@@ -26,6 +26,8 @@ class SolverRun:
     objective: float
     x: np.ndarray
     lam_g: np.ndarray
+    lam_x: np.ndarray | None = None
+    names: list[str] | None = None  # constraint row names of the problem this run solved
 
     @property
     def converged(self) -> bool:
@@ -72,6 +74,7 @@ class Solution:
     active: list[str] = field(default_factory=list)
     joint_names: list[str] = field(default_factory=list)
     strength_dofs: list[str] = field(default_factory=list)
+    check_grid: dict[str, object] = field(default_factory=dict)  # the between-node check (2D), see solve.check_grid
 
     @property
     def final(self) -> SolverRun:

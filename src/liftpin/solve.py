@@ -26,7 +26,7 @@ from liftpin.model import load_model
 from liftpin.problem.box_load import grip_target
 from liftpin.problem.lift_problem import WEIGHT_SCALE_N, LiftProblem2D
 from liftpin.problem.splines import basis
-from liftpin.solution import Solution, SolverRun, violations
+from liftpin.solution import Solution, SolverRun, Violation, violations
 from liftpin.subject import Subject, load_subject
 from liftpin.task import LiftTask
 
@@ -106,30 +106,86 @@ def initial_guess(prob: LiftProblem2D, weight_N: float, duration: float) -> np.n
     return x0
 
 
-def _run(label: str, built, x0, p, lbx, ubx, progress: bool) -> SolverRun:
+def _run(label: str, built, x0, p, lbx, ubx, progress: bool, lam_g0=None, lam_x0=None) -> SolverRun:
     if built.progress is not None:
         built.progress.reset(label)
+    warm = {} if lam_g0 is None else {"lam_g0": lam_g0, "lam_x0": lam_x0}
     t0 = time.perf_counter()
-    res = built.solver(x0=x0, p=p, lbx=lbx, ubx=ubx, lbg=built.lbg, ubg=built.ubg)
+    res = built.solver(x0=x0, p=p, lbx=lbx, ubx=ubx, lbg=built.lbg, ubg=built.ubg, **warm)
     elapsed = time.perf_counter() - t0
     stats = built.solver.stats()
     run = SolverRun(label, stats["return_status"], int(stats["iter_count"]), elapsed, float(res["f"]),
-                    np.array(res["x"]).ravel(), np.array(res["lam_g"]).ravel())
+                    np.array(res["x"]).ravel(), np.array(res["lam_g"]).ravel(), np.array(res["lam_x"]).ravel(),
+                    built.names)
     if progress:
         print(f"  [{label}] {run.status}: {run.iterations} iterations, {elapsed:.2f} s, J = {run.objective:.6g}",
               flush=True)
     return run
 
 
+WARM_START = {  # IPOPT options of a re-solve from a solution and its multipliers
+    "ipopt.warm_start_init_point": "yes", "ipopt.warm_start_bound_push": 1e-8,
+    "ipopt.warm_start_slack_bound_push": 1e-8, "ipopt.warm_start_mult_bound_push": 1e-8, "ipopt.mu_init": 1e-6,
+}
+
+
+class Refiner:
+    """Between-node constraint check of a 2D problem (see :class:`liftpin.task.Solver`): after a run, adds the
+    times where a node constraint is exceeded on the check grid as constraint-only nodes, rebuilds and re-solves
+    from the run's solution, until the check grid is clean or ``max_refinements`` is reached."""
+
+    def __init__(self, prob: LiftProblem2D, lbx: np.ndarray, ubx: np.ndarray, progress: bool) -> None:
+        self.prob, self.lbx, self.ubx, self.progress = prob, lbx, ubx, progress
+        self.build_s = 0.0  # time spent rebuilding [s]
+        self.rounds = 0
+        self.warm_multipliers = False
+
+    def __call__(self, label: str, built, run: SolverRun, p) -> tuple[list[SolverRun], object]:
+        sv = self.prob.task.solver
+        runs: list[SolverRun] = []
+        if not sv.refine:
+            return runs, built
+        for _ in range(sv.max_refinements):
+            new = self.prob.refinement_times(run.x)
+            if not new:
+                break
+            t0 = time.perf_counter()
+            self.prob.set_constraint_times(list(self.prob.extra_s) + new)
+            built, _ = self.prob.build(WARM_START if self.warm_multipliers else None)
+            self.build_s += time.perf_counter() - t0
+            self.rounds += 1
+            old = dict(zip(run.names, run.lam_g, strict=True))
+            lam_g0 = np.array([old.get(name, 0.0) for name in built.names])
+            warm = (lam_g0, run.lam_x) if self.warm_multipliers else (None, None)
+            run = _run(f"{label} +{len(new)} nodes", built, run.x, p, self.lbx, self.ubx, self.progress, *warm)
+            runs.append(run)
+        return runs, built
+
+
 def solve_sequence(built, x0: np.ndarray, lbx: np.ndarray, ubx: np.ndarray, task: LiftTask,
-                   weight_of: Callable[[np.ndarray], float], progress: bool) -> tuple[list[SolverRun], dict]:
+                   weight_of: Callable[[np.ndarray], float], progress: bool,
+                   refine: Refiner | None = None) -> tuple[list[SolverRun], dict, object]:
     """The IPOPT runs of ``task``: one for ``min_effort``; A, B and C (Eq. 9 normalised by A and B) for
-    ``max_weight``. ``weight_of(x)`` is the total box weight [N] of a decision vector. Returns the runs and the
-    normalisation (single-objective optima and the resulting weights of Eq. 9)."""
+    ``max_weight``. ``weight_of(x)`` is the total box weight [N] of a decision vector. ``refine`` (2D) repeats a
+    run with constraint-only nodes where the between-node check fails; it may replace ``built``. Returns the runs
+    (refinement re-runs included, labelled ``+k nodes``), the normalisation (single-objective optima and the
+    resulting weights of Eq. 9) and the final built problem."""
+    runs: list[SolverRun] = []
+
+    def step(label: str, start: np.ndarray, p: list[float]) -> SolverRun:
+        nonlocal built
+        run = _run(label, built, start, p, lbx, ubx, progress)
+        runs.append(run)
+        if refine is not None:
+            more, built = refine(label, built, run, p)
+            runs.extend(more)
+        return runs[-1]
+
     if task.objective.kind == "min_effort":
-        return [_run("min_effort", built, x0, [1.0, 0.0], lbx, ubx, progress)], {}
-    run_a = _run("A: min effort", built, x0, [1.0, 0.0], lbx, ubx, progress)
-    run_b = _run("B: max weight", built, run_a.x, [TIE_BREAK, 1.0], lbx, ubx, progress)
+        step("min_effort", x0, [1.0, 0.0])
+        return runs, {}, built
+    run_a = step("A: min effort", x0, [1.0, 0.0])
+    run_b = step("B: max weight", run_a.x, [TIE_BREAK, 1.0])
     w_a, w_b = float(weight_of(run_a.x)), float(weight_of(run_b.x))
     e_a, e_b = (float(built.functions["f"](r.x, [1.0, 0.0])) for r in (run_a, run_b))
     norm = {"effort_A": e_a, "effort_B": e_b, "weight_A_N": w_a, "weight_B_N": w_b}
@@ -140,7 +196,8 @@ def solve_sequence(built, x0: np.ndarray, lbx: np.ndarray, ubx: np.ndarray, task
     c_e = task.objective.w_effort / (e_b - e_a)
     c_w = task.objective.w_weight / (np.log(w_b + 10) - np.log(w_a + 10))
     norm.update({"c_effort": c_e, "c_weight": c_w})
-    return [run_a, run_b, _run("C: Eq. 9", built, run_b.x, [c_e, c_w], lbx, ubx, progress)], norm
+    step("C: Eq. 9", run_b.x, [c_e, c_w])
+    return runs, norm, built
 
 
 def predict(task: LiftTask, subject: Subject | None = None, progress: bool | None = None,
@@ -150,7 +207,7 @@ def predict(task: LiftTask, subject: Subject | None = None, progress: bool | Non
     progress = task.solver.progress if progress is None else progress
     t_build = time.perf_counter()
     prob = LiftProblem2D(task, subject, load_model(task.study.model, subject))
-    built, names = prob.build()
+    built, _ = prob.build()
     build_s = time.perf_counter() - t_build
     lbx, ubx = prob.bounds()
     lay = prob.layout
@@ -158,13 +215,23 @@ def predict(task: LiftTask, subject: Subject | None = None, progress: bool | Non
     w0 = mo.box_weight_N if task.objective.kind == "min_effort" else max(mo.weight_bounds_N[0], 50.0)
     t0 = mo.lift_time_s or float(np.clip(1.5, *mo.lift_time_bounds_s))
     x0 = initial_guess(prob, w0, t0)
-    runs, norm = solve_sequence(built, x0, lbx, ubx, task, lambda x: WEIGHT_SCALE_N * x[lay.w_index], progress)
+    refiner = Refiner(prob, lbx, ubx, progress)
+    runs, norm, built = solve_sequence(built, x0, lbx, ubx, task, lambda x: WEIGHT_SCALE_N * x[lay.w_index],
+                                       progress, refine=refiner)
+    names = built.names
     final = runs[-1]
     g = np.array(built.functions["g"](final.x, [1.0, 0.0])).ravel()
     viol = violations(g, built.lbg, built.ubg, names)
+    check = check_grid(prob, final.x)
+    between = check.pop("violated")
+    if task.solver.refine:  # held to the check tolerances; otherwise only reported
+        viol = sorted(viol + between, key=lambda v: -v.amount)
+    check["beyond_tolerance"] = [v.name for v in between]
     max_v = float(max([v.amount for v in viol], default=0.0))
     if not viol:
         max_v = float(np.max(np.maximum(built.lbg - g, 0) + np.maximum(g - built.ubg, 0), initial=0.0))
+    check.update({"constraint_only_nodes": len(prob.extra_s), "refinements": refiner.rounds,
+                  "rebuild_s": refiner.build_s})
     active = [names[i] for i in range(len(g)) if abs(final.lam_g[i]) > 1e-6]
     traj = dense_trajectories(prob, final.x, dense_points)
     node_traj = dense_trajectories(prob, final.x, task.solver.n_nodes)
@@ -172,11 +239,33 @@ def predict(task: LiftTask, subject: Subject | None = None, progress: bool | Non
     return Solution(
         model=task.study.model, dof=model.nv, objective_kind=task.objective.kind,
         weight_N=float(WEIGHT_SCALE_N * final.x[lay.w_index]), lift_time_s=float(final.x[lay.t_index]),
-        objective=final.objective, runs=runs, build_s=build_s, max_violation=max_v, violated=viol,
+        objective=final.objective, runs=runs, build_s=build_s + refiner.build_s, max_violation=max_v, violated=viol,
         trajectories=traj, node_trajectories=node_traj, normalization=norm, active=active,
         joint_names=list(model.names[1:]),
-        strength_dofs=list(prob.model2d.strength),
+        strength_dofs=list(prob.model2d.strength), check_grid=check,
     )
+
+
+def check_grid(prob: LiftProblem2D, x: np.ndarray) -> dict[str, object]:
+    """Every node constraint of ``x`` on the between-node check grid: its size, the largest excess per block
+    (0 = holds everywhere on the grid), each block's tolerance, and the rows beyond their tolerance, named
+    ``t=<time>:<row>`` (at most the worst sample of each row)."""
+    s = prob.check_times()
+    g = prob.node_values(x, s)
+    lbg, ubg = prob.bounds_at(s)
+    excess = np.maximum(prob.margin_of(g, s), 0.0)
+    per_block: dict[str, float] = {}
+    for i, name in enumerate(prob.node_names):
+        block = name.split("[")[0]
+        per_block[block] = max(per_block.get(block, 0.0), float(excess[i].max()))
+    duration = float(x[prob.layout.t_index])
+    viol = []
+    for i in np.flatnonzero(excess.max(axis=1) > prob.row_check_tol):
+        k = int(np.argmax(excess[i]))
+        viol.append(Violation(f"t={s[k] * duration:.4f}s:{prob.node_names[i]}", float(g[i, k]), float(lbg[i, k]),
+                              float(ubg[i, k])))
+    return {"points": len(s), "tolerances": dict(prob.task.solver.check_tolerances),
+            "max_excess": float(excess.max(initial=0.0)), "max_excess_by_constraint": per_block, "violated": viol}
 
 
 def dense_trajectories(prob: LiftProblem2D, x: np.ndarray, n_points: int) -> dict[str, np.ndarray]:

@@ -26,8 +26,8 @@ INITIAL_ABDUCTION_RAD = 0.25
 
 def initial_guess_3d(prob: LiftProblem3D, task: LiftTask, subject: Subject, progress: bool) -> np.ndarray:
     task2 = dataclasses.replace(task, study=dataclasses.replace(task.study, model="sagittal10"),
-                                solver=dataclasses.replace(task.solver, progress=False))
-    sol2 = predict(task2, subject, progress=False)
+                                solver=dataclasses.replace(task.solver, progress=False, refine=False))
+    sol2 = predict(task2, subject, progress=False)  # a warm start only: no between-node refinement
     if not sol2.success:
         raise LiftpinError("the 2D prediction used as the 3D initial guess did not converge:\n" + sol2.summary())
     if progress:
@@ -71,7 +71,7 @@ def predict_3d(task: LiftTask, subject: Subject | None = None, progress: bool | 
     build_s = time.perf_counter() - t0
     lbx, ubx = prob.bounds()
     x0 = initial_guess_3d(prob, task, subject, progress)
-    runs, _ = solve_sequence(built, x0, lbx, ubx, task,
+    runs, _, built = solve_sequence(built, x0, lbx, ubx, task,
                              lambda x: WEIGHT_SCALE_N * (x[prob.i_wr] + x[prob.i_wl]), progress)
     final = runs[-1]
     g = np.array(built.functions["g"](final.x, [1.0, 0.0])).ravel()

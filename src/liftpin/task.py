@@ -165,10 +165,32 @@ class Posture:
         check_number("trunk_inclination_range_deg[1]", hi, 0.0, 180.0, "deg")
 
 
+CHECK_TOLERANCES = {  # between-node tolerances of the node constraints, in each row's normalised unit
+    "strength_upper": 1e-6, "strength_lower": 1e-6,  # torque / strength: 1e-6 relative
+    "normal_force": 1e-3, "friction": 1e-3,  # force / body weight
+    "cop_in_foot": 1e-3,  # (COP margin [m]) x (Fz / body weight): about 1 mm of COP
+    # [m]: the clearance rows keep the collision tolerance δ (1 cm by default) at the nodes; between nodes the box
+    # may use up to 1 cm of it, so it never reaches the body's assumed surface (with the default δ)
+    "box_clears_body": 1e-2, "box_above_floor": 1e-3, "box_clears_table": 1e-2,
+    "trunk_inclination": 1e-3, "pelvis_tilt_range": 1e-3,  # [rad]
+}
+
+
 @dataclass(frozen=True)
 class Solver:
     """Transcription and IPOPT options. ``compile`` builds the node derivatives as C (cached on disk, a few
-    seconds the first time); ``threads`` evaluates the nodes in parallel."""
+    seconds the first time); ``threads`` evaluates the nodes in parallel.
+
+    Between-node check (2D): after each IPOPT run every node constraint is evaluated on a check grid of
+    ``check_per_interval`` samples per node interval (plus the 101-sample output grid). Where a row of a block
+    named in ``check_tolerances`` exceeds its bound by more than that tolerance (rows are normalised:
+    torque/strength, force/body weight, metres, radians), the time of that local peak is added as a
+    constraint-only node and the run is repeated from its solution, at most ``max_refinements`` times; a row
+    still beyond its tolerance at the end is a reported violation. Blocks left out of the table are measured on
+    the grid and reported (``result.json`` ``check_grid``), not enforced between nodes. ``refine = false``
+    enforces the constraints at the nodes only (as collocation tools do): the check grid is then reported, not
+    held to its tolerances.
+"""
 
     n_control_points: int = 10
     n_nodes: int = 21
@@ -178,9 +200,20 @@ class Solver:
     progress: bool = True
     compile: bool = False
     threads: int = 1
+    check_per_interval: int = 16
+    refine: bool = True
+    max_refinements: int = 10
+    check_tolerances: dict[str, float] = field(default_factory=lambda: dict(CHECK_TOLERANCES))
 
     def __post_init__(self) -> None:
         check_number("n_control_points", self.n_control_points, 6, 60)
+        check_number("check_per_interval", self.check_per_interval, 1, 200)
+        check_number("max_refinements", self.max_refinements, 0, 50)
+        if not isinstance(self.check_tolerances, dict):
+            raise InvalidFieldError("check_tolerances", self.check_tolerances, "a table of constraint = tolerance")
+        for name, tol in self.check_tolerances.items():
+            check_number(f"check_tolerances.{name}", tol, 1e-10, 0.1)
+        object.__setattr__(self, "check_tolerances", dict(self.check_tolerances))
         check_number("n_nodes", self.n_nodes, 5, 400)
         if self.n_nodes < self.n_control_points:
             raise InvalidFieldError("n_nodes", self.n_nodes, f">= n_control_points ({self.n_control_points}): the "

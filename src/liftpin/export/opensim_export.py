@@ -13,6 +13,11 @@ Files (``<name>`` is the study name):
 - ``<name>_external_loads.xml``: the two ExternalForces (foot, hands), data file by relative path.
 - ``<name>.osim``: bodies, joints, coordinate names and ranges of the skeleton (see :mod:`.osim_model`), with a
   CoordinateActuator per coordinate.
+- ``<name>_feet_rooted.osim`` (models with a floating pelvis): the same bodies and coordinates rooted at the
+  foot, welded to the floor where the foot stands (the pelvis coordinates are gone; the leg joints are reversed
+  with negated axes, so every coordinate keeps its name, value and sign, and its generalized force is the same
+  joint torque). For tools that need the feet fixed without a kinematic constraint (Moco, CMC).
+  ``<name>_feet_rooted_id_setup.xml`` runs inverse dynamics on it with the same files.
 - ``<name>_id_setup.xml``, ``<name>_so_setup.xml``: InverseDynamicsTool and AnalyzeTool/StaticOptimization,
   over the lift [0, T]; the data files also hold 0.25 s of the static start and end postures on either side.
 - ``<name>_predicted_torques.sto``: liftpin's joint torques at the same samples (``<coord>_moment`` /
@@ -120,6 +125,19 @@ def export_2d(task: LiftTask, subject: Subject, x: np.ndarray, out: Path, rate_h
                                                paths["coordinates"].name, paths["external_loads"].name, t0, t1)
     paths["so_setup"] = static_optimization_setup(out / f"{name}_so_setup.xml", name, paths["model"].name,
                                                   paths["coordinates"].name, paths["external_loads"].name, t0, t1)
+    if "pelvis_tx" in coords:  # feet fixed on the floor: also the same mechanism rooted at the foot
+        import pinocchio as pin
+
+        data = model.createData()
+        pin.forwardKinematics(model, data, tr["q"][0])
+        foot = body_of_frame(model, skeleton, "heel")
+        foot_joint = model.frames[model.getFrameId("heel")].parentJoint
+        paths["feet_rooted_model"] = write_osim(model, skeleton, out / f"{name}_feet_rooted.osim",
+                                                f"{name}_feet_rooted", root=foot,
+                                                root_location=vec(data.oMi[foot_joint].translation))
+        paths["feet_rooted_id_setup"] = inverse_dynamics_setup(
+            out / f"{name}_feet_rooted_id_setup.xml", f"{name}_feet_rooted", paths["feet_rooted_model"].name,
+            paths["coordinates"].name, paths["external_loads"].name, t0, t1)
     # the predicted torques at the same samples, for comparison with OpenSim's inverse dynamics
     torques = np.column_stack([tr["tau"][:, model.joints[model.getJointId(c)].idx_v] for c in coords])
     paths["torques"] = write_mot(out / f"{name}_predicted_torques.sto",

@@ -32,6 +32,7 @@ class OsimJoint:
     kinds: list[str]  # "revolute" / "prismatic" per coordinate
     axes: list[np.ndarray]  # OpenSim axes, per coordinate
     ranges: list[tuple[float, float]] = field(default_factory=list)
+    offset_in_child: np.ndarray = field(default_factory=lambda: np.zeros(3))  # OpenSim axes [m]
 
 
 @dataclass
@@ -105,6 +106,43 @@ def model_tree(model: pin.Model, skeleton: Skeleton) -> tuple[list[OsimBody], li
     return bodies, osim_joints
 
 
+def reroot(bodies: list[OsimBody], joints: list[OsimJoint], root: str,
+           location: np.ndarray) -> tuple[list[OsimBody], list[OsimJoint]]:
+    """The same mechanism rooted at body ``root``, welded to the ground at ``location`` (OpenSim axes [m], axes
+    aligned with the ground), with the ground's old joint (the floating or planar root) removed.
+
+    Every joint on the path from ``root`` to the old root body is reversed: parent and child swap, the joint frame
+    stays at the old child's origin, and each rotation axis is negated, so that the coordinate keeps its name,
+    value and sign (the relative rotation parent-to-child becomes its inverse). The generalized force of each
+    coordinate is then the same joint torque as in the original model. Needs single-coordinate revolute joints
+    on the path (sagittal chains).
+    """
+    by_child = {j.child_body: j for j in joints}
+    if root not in by_child:
+        raise LiftpinError(f"no body {root!r} to root the model at (bodies: {sorted(by_child)})")
+    path = []
+    body = root
+    while by_child[body].parent_body != "ground":
+        path.append(by_child[body])
+        body = by_child[body].parent_body
+    old_root_joint = by_child[body]
+    new_joints = []
+    reversed_names = {j.name for j in path}
+    for j in joints:
+        if j is old_root_joint:
+            continue
+        if j.name not in reversed_names:
+            new_joints.append(j)
+            continue
+        if any(k != "revolute" for k in j.kinds):
+            raise LiftpinError(f"joint {j.name}: only revolute joints can be reversed")
+        new_joints.append(OsimJoint(f"{j.child_body}_{j.parent_body}", j.child_body, j.parent_body, np.zeros(3),
+                                    list(j.coordinates), list(j.kinds), [-a for a in j.axes], list(j.ranges),
+                                    offset_in_child=np.asarray(j.offset_in_parent, float)))
+    weld = OsimJoint(f"ground_{root}", "ground", root, np.asarray(location, float), [], [], [], [])
+    return bodies, [weld] + new_joints
+
+
 def _v(x: np.ndarray) -> str:
     return " ".join(f"{float(c):.12g}" for c in x)
 
@@ -144,9 +182,13 @@ def _complete_basis(used: list[np.ndarray]) -> list[np.ndarray]:
     return basis[len(used):]
 
 
-def osim_xml(model: pin.Model, skeleton: Skeleton, name: str, gravity: float = 9.81) -> str:
-    """The .osim text of ``model``."""
+def osim_xml(model: pin.Model, skeleton: Skeleton, name: str, gravity: float = 9.81, root: str | None = None,
+             root_location: np.ndarray | None = None) -> str:
+    """The .osim text of ``model``; with ``root``, the model rooted at that body, welded to the ground at
+    ``root_location`` (OpenSim axes [m]; see :func:`reroot`)."""
     bodies, joints = model_tree(model, skeleton)
+    if root is not None:
+        bodies, joints = reroot(bodies, joints, root, np.zeros(3) if root_location is None else root_location)
     parts = [
         '<?xml version="1.0" encoding="UTF-8" ?>',
         '<OpenSimDocument Version="40600">',
@@ -170,7 +212,8 @@ def osim_xml(model: pin.Model, skeleton: Skeleton, name: str, gravity: float = 9
             f'<frames><PhysicalOffsetFrame name="{j.parent_body}_offset"><socket_parent>{parent_path}'
             f"</socket_parent><translation>{_v(j.offset_in_parent)}</translation><orientation>0 0 0</orientation>"
             f'</PhysicalOffsetFrame><PhysicalOffsetFrame name="{j.child_body}_offset"><socket_parent>'
-            f"/bodyset/{j.child_body}</socket_parent><translation>0 0 0</translation><orientation>0 0 0"
+            f"/bodyset/{j.child_body}</socket_parent><translation>{_v(j.offset_in_child)}</translation>"
+            "<orientation>0 0 0"
             "</orientation></PhysicalOffsetFrame></frames>"
         )
         sockets = (f"<socket_parent_frame>{j.parent_body}_offset</socket_parent_frame>"
@@ -199,9 +242,10 @@ def osim_xml(model: pin.Model, skeleton: Skeleton, name: str, gravity: float = 9
     return "\n".join(parts) + "\n"
 
 
-def write_osim(model: pin.Model, skeleton: Skeleton, path: Path, name: str) -> Path:
+def write_osim(model: pin.Model, skeleton: Skeleton, path: Path, name: str, root: str | None = None,
+               root_location: np.ndarray | None = None) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(osim_xml(model, skeleton, name))
+    path.write_text(osim_xml(model, skeleton, name, root=root, root_location=root_location))
     return path
 
 

@@ -24,6 +24,7 @@ import casadi as ca
 import numpy as np
 from scipy import sparse
 
+from liftpin.exceptions import UnknownNameError
 from liftpin.model import LoadedModel
 from liftpin.problem import constraints2d
 from liftpin.problem.blocks import Block, disable, stack
@@ -32,7 +33,7 @@ from liftpin.problem.nlp import BuiltNLP, GlobalTerms, NodeTerms, build_named
 from liftpin.problem.node2d import Sagittal2D
 from liftpin.problem.splines import SplineBasis, basis, node_entries
 from liftpin.subject import Subject
-from liftpin.task import LiftTask
+from liftpin.task import CHECK_TOLERANCES, LiftTask
 
 WEIGHT_SCALE_N = 100.0
 GLOBAL_BLOCKS = {"static_start", "static_end", "box_start", "box_end"}
@@ -73,7 +74,7 @@ class LiftProblem2D:
         self.model2d = Sagittal2D(task, subject, loaded)
         sv = task.solver
         self.layout = Layout(sv.n_control_points, self.model2d.n)
-        self.spline: SplineBasis = basis(sv.n_control_points, np.linspace(0.0, 1.0, sv.n_nodes))
+        self.objective_s = np.linspace(0.0, 1.0, sv.n_nodes)
         z = ca.SX.sym("z", self.model2d.nz)
         nq = self.model2d.quantities(z)
         blocks: list[Block] = [b for fn in constraints2d.NODE_CONSTRAINTS for b in fn(self.model2d, nq)]
@@ -82,18 +83,45 @@ class LiftProblem2D:
         g, objective = ca.cse([g, objective])  # common subexpressions once: smaller derivative graphs
         self.node_function = ca.Function("lift_node", [z], [g, objective], ["z"], ["g", "o"])
         self.node_names = names
-        n_nodes = sv.n_nodes
-        self.node_lbg = np.repeat(lbg[:, None], n_nodes, axis=1)
-        self.node_ubg = np.repeat(ubg[:, None], n_nodes, axis=1)
-        # the box rests on the table at the last node: the table-edge clearance does not apply there
-        k = names.index("box_clears_table")
-        self.node_lbg[k, -1] = -np.inf
         self.block_names = {b.name for b in blocks} | GLOBAL_BLOCKS
-        disable(names, self.node_lbg, self.node_ubg, task.constraints.disabled, self.block_names)
+        disable(names, lbg, ubg, task.constraints.disabled, self.block_names)
+        self.row_lbg, self.row_ubg = lbg, ubg  # bounds of one node's rows
+        node_blocks = {b.name for b in blocks}
+        tols = task.solver.check_tolerances
+        for name in tols:
+            if name not in node_blocks and name not in CHECK_TOLERANCES:  # (a default of another model is fine)
+                raise UnknownNameError("constraint in solver.check_tolerances", name, node_blocks)
+        # between-node tolerance of each row (inf: measured, not enforced between nodes)
+        self.row_check_tol = np.array([tols.get(nm.split("[")[0], np.inf) for nm in names])
         self.quantities = nq
         self._report = None
+        self.set_constraint_times(())
 
     # ----------------------------------------------------------------------------------------------------------
+    def set_constraint_times(self, extra_s) -> None:
+        """Evaluate the node constraints at the objective nodes and at the extra normalised times ``extra_s``
+        (constraint-only nodes: objective weight 0). Sets ``spline``, ``weights``, ``node_lbg``/``node_ubg`` and
+        ``node_labels`` of the grid."""
+        extra = np.asarray(sorted(set(float(v) for v in extra_s)), dtype=float)
+        s_all = np.union1d(self.objective_s, extra)
+        self.extra_s = extra
+        self.spline: SplineBasis = basis(self.layout.n_ctrl, s_all)
+        self.weights = np.zeros(len(s_all))
+        self.weights[np.searchsorted(s_all, self.objective_s)] = _trapezoid(self.objective_s)
+        self.node_lbg, self.node_ubg = self.bounds_at(s_all)
+        on_objective = set(np.searchsorted(s_all, self.objective_s).tolist())
+        k_obj = iter(range(len(self.objective_s)))
+        self.node_labels = [f"node{next(k_obj)}" if k in on_objective else f"s={v:.5f}"
+                            for k, v in enumerate(s_all)]
+
+    def bounds_at(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Bounds [rows x len(s)] of the node constraints at normalised times ``s``: the box rests on the table
+        at ``s = 1``, where the table-edge clearance does not apply."""
+        lbg = np.repeat(self.row_lbg[:, None], len(s), axis=1)
+        ubg = np.repeat(self.row_ubg[:, None], len(s), axis=1)
+        lbg[self.node_names.index("box_clears_table"), np.asarray(s) >= 1.0 - 1e-12] = -np.inf
+        return lbg, ubg
+
     def node_maps(self) -> tuple[sparse.csc_matrix, np.ndarray, sparse.csc_matrix]:
         """``z_k = A_k x + b_k + E_k p`` for every node, stacked node-major."""
         lay, sp, nz, n = self.layout, self.spline, self.model2d.nz, self.model2d.n
@@ -113,14 +141,75 @@ class LiftProblem2D:
         e = sparse.csc_matrix((np.ones(len(e_rows)), (e_rows, e_cols)), shape=(sp.n_nodes * nz, 2))
         return a, np.zeros(sp.n_nodes * nz), e
 
-    def trapezoid_weights(self) -> np.ndarray:
-        s = self.spline.s
-        w = np.zeros_like(s)
-        ds = np.diff(s)
-        w[:-1] += ds / 2
-        w[1:] += ds / 2
-        return w
+    def node_inputs(self, x: np.ndarray, s: np.ndarray) -> np.ndarray:
+        """Node inputs ``z`` [nz x len(s)] of the decision vector ``x`` at normalised times ``s`` (effort weight 1)."""
+        lay = self.layout
+        ctrl = lay.control_points(x)
+        b = basis(lay.n_ctrl, s)
+        m = len(b.s)
+        zs = np.hstack([b.values @ ctrl, b.d1 @ ctrl, b.d2 @ ctrl, np.full((m, 1), WEIGHT_SCALE_N * x[lay.w_index]),
+                        np.full((m, 1), x[lay.t_index]), np.ones((m, 1))])
+        return zs.T
 
+    def check_times(self) -> np.ndarray:
+        """The between-node check grid: ``check_per_interval`` samples per node interval and the 101-sample
+        output grid of ``trajectories.csv``."""
+        sv = self.task.solver
+        fine = np.linspace(0.0, 1.0, sv.check_per_interval * (sv.n_nodes - 1) + 1)
+        return np.union1d(fine, np.linspace(0.0, 1.0, 101))
+
+    def node_values(self, x: np.ndarray, s: np.ndarray) -> np.ndarray:
+        """The node constraint rows [rows x len(s)] of ``x`` at normalised times ``s``."""
+        return np.array(self.node_function.map(len(s))(self.node_inputs(x, s))[0])
+
+    def margin(self, x: np.ndarray, s: np.ndarray) -> np.ndarray:
+        """Signed distance of each node constraint row outside its bounds [rows x len(s)]: positive = violated
+        by that much, negative = inside (-inf for a free row, +inf where the row is not a number)."""
+        return self.margin_of(self.node_values(x, s), s)
+
+    def margin_of(self, g: np.ndarray, s: np.ndarray) -> np.ndarray:
+        """:meth:`margin` of node values ``g`` [rows x len(s)]."""
+        lbg, ubg = self.bounds_at(s)
+        with np.errstate(invalid="ignore"):
+            out = np.maximum(lbg - g, g - ubg)
+        return np.where(np.isnan(g), np.inf, out)
+
+    def refinement_times(self, x: np.ndarray) -> list[float]:
+        """Normalised times to add as constraint-only nodes: on the check grid, the local peaks of every row that
+        exceeds its bound by more than its ``solver.check_tolerances`` entry, each placed by a bounded search
+        for the row's maximum between the neighbouring samples (so the added node sits on the peak, not only
+        near it). Empty when no row is violated beyond its tolerance."""
+        s = self.check_times()
+        rows = np.flatnonzero(np.isfinite(self.row_check_tol))
+        margin = self.margin(x, s)[rows]
+        known = self.spline.s
+        out: list[float] = []
+        for r, row in zip(rows, margin, strict=True):
+            bad = row > self.row_check_tol[r]
+            if not bad.any():
+                continue
+            peaks = np.flatnonzero(bad & (row >= np.roll(row, 1)) & (row >= np.roll(row, -1)))
+            peaks = np.union1d(peaks, [i for i in (0, len(s) - 1) if bad[i]])
+            for i in peaks:
+                t = self._peak_time(x, int(r), s, int(i))
+                if np.min(np.abs(known - t)) > 1e-9 and all(abs(t - o) > 1e-9 for o in out):
+                    out.append(t)
+        return out
+
+    def _peak_time(self, x: np.ndarray, row: int, s: np.ndarray, i: int) -> float:
+        """The time of the largest margin of ``row`` between the check samples around ``s[i]`` (bounded Brent
+        search; the grid point itself at the ends of the lift)."""
+        if i == 0 or i == len(s) - 1:
+            return float(s[i])
+        from scipy.optimize import minimize_scalar
+
+        def negative(t: float) -> float:
+            return -float(self.margin(x, np.array([t]))[row, 0])
+
+        res = minimize_scalar(negative, bounds=(s[i - 1], s[i + 1]), method="bounded", options={"xatol": 1e-9})
+        return float(res.x) if -res.fun >= -negative(s[i]) else float(s[i])
+
+    # ----------------------------------------------------------------------------------------------------------
     def global_terms(self, x: ca.SX, p: ca.SX) -> tuple[GlobalTerms, list[str]]:
         lay, task, m = self.layout, self.task, self.model2d
         ctrl = ca.reshape(x[: lay.n_ctrl * lay.n], lay.n_ctrl, lay.n)
@@ -185,9 +274,9 @@ class LiftProblem2D:
         p = ca.SX.sym("p", 2)
         glob, glob_names = self.global_terms(x, p)
         a, b, e = self.node_maps()
-        nodes = NodeTerms(self.node_function, a, b, e, self.trapezoid_weights(), self.node_lbg, self.node_ubg)
+        nodes = NodeTerms(self.node_function, a, b, e, self.weights, self.node_lbg, self.node_ubg)
         return build_named(x, p, nodes, self.node_names, glob, glob_names, self.task.solver,
-                           f"{self.loaded.name}_node", 2.0, ipopt_options)
+                           f"{self.loaded.name}_node", 2.0, ipopt_options, node_labels=self.node_labels)
 
     # ----------------------------------------------------------------------------------------------------------
     def report_function(self) -> ca.Function:
@@ -212,3 +301,12 @@ class LiftProblem2D:
             }
             self._report = ca.Function("report", [z], list(outs.values()), ["z"], list(outs))
         return self._report
+
+
+def _trapezoid(s: np.ndarray) -> np.ndarray:
+    """Trapezoid quadrature weights of the nodes ``s`` (sum = s[-1] - s[0])."""
+    w = np.zeros_like(s)
+    ds = np.diff(s)
+    w[:-1] += ds / 2
+    w[1:] += ds / 2
+    return w

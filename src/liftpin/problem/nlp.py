@@ -70,6 +70,7 @@ class BuiltNLP:
     compiled: bool = False
     cache_hit: bool | None = None
     progress: object | None = None  # the iteration callback (kept alive with the solver)
+    names: list[str] = field(default_factory=list)  # name of every constraint row (set by build_named)
 
 
 def _dm(m: sparse.spmatrix) -> ca.DM:
@@ -180,11 +181,14 @@ def ipopt_options(solver, extra: dict | None = None) -> dict:
 
 def build_named(x: ca.SX, p: ca.SX, nodes: NodeTerms, node_names: list[str], glob: GlobalTerms,
                 glob_names: list[str], solver, label: str, progress_every_s: float,
-                extra_options: dict | None = None) -> tuple[BuiltNLP, list[str]]:
+                extra_options: dict | None = None,
+                node_labels: list[str] | None = None) -> tuple[BuiltNLP, list[str]]:
     """:func:`build_nlp` with the task's solver options, and the name of every constraint row
-    (``node<k>:<name>`` for the node constraints, then the global ones)."""
+    (``<node label>:<name>`` for the node constraints, labels ``node<k>`` by default, then the global ones)."""
     built = build_nlp(x, p, nodes, glob, ipopt_options(solver, extra_options), compile_nodes=solver.compile,
                       threads=solver.threads, label=label,
                       progress_every_s=progress_every_s if solver.progress else None)
-    names = [f"node{k}:{nm}" for k in range(nodes.n_nodes) for nm in node_names] + glob_names
+    labels = node_labels or [f"node{k}" for k in range(nodes.n_nodes)]
+    names = [f"{lab}:{nm}" for lab in labels for nm in node_names] + glob_names
+    built.names = names
     return built, names
