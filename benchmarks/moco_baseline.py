@@ -2,17 +2,27 @@
 
 Both solve: the 10-DOF model of the reference subject (Moco on the .osim that liftpin exports), a 16 kg box,
 lift time 1.5 s, constant torque bounds (each joint's peak isometric strength, doubled for the paired joints),
-the effort objective ∫ Σ (τ/(τᵁ − τᴸ))² dt, 31 time points (liftpin: 31 evaluation nodes, 10 control points;
-Moco: 15 Hermite-Simpson intervals), the same start and end postures with zero velocity, the feet fixed (liftpin:
-eliminated exactly; Moco: a WeldConstraint), MTP held at 0. Differences that remain are printed at the end.
-Moco runs in a subprocess (OpenSim and the casadi wheel cannot share a process).
+the effort objective ∫ Σ (τ/(τᵁ − τᴸ))² dt, the same start and end postures with zero velocity, the feet fixed
+(liftpin: eliminated exactly; Moco: the exported model rooted at the foot, ``<name>_feet_rooted.osim``, so no
+kinematic constraint), MTP held at 0, node-only constraints (``[solver] refine = false``, as Moco bounds its
+controls at its grid points).
 
-Run: ``python benchmarks/moco_baseline.py [--intervals N]`` (needs ``pip install -e .[opensim]``); by default Moco
-uses (nodes - 1)/2 Hermite-Simpson intervals, the same number of time points as liftpin.
+Each tool is run at several resolutions: liftpin with 10, 20 and 40 spline control points (31, 61, 121 nodes),
+Moco with Hermite-Simpson meshes (default 15 intervals = 31 points, the same number of time points as liftpin's
+base grid; more with ``--intervals 15 30 60``). Each solution is then re-evaluated on a common metric: the
+torques its motion needs (liftpin's inverse dynamics on a 1 ms grid; Moco's states interpolated by cubic Hermite
+splines, as its transcription assumes) integrated into the same effort. The script prints sizes, iterations,
+wall time, each tool's own objective and the re-evaluated effort, then, for every Moco run, the fastest liftpin
+run whose re-evaluated effort is at least as good, and the time ratio. Moco runs in a subprocess (OpenSim and
+the casadi wheel cannot share a process).
+
+Run: ``python benchmarks/moco_baseline.py [--intervals N ...] [--weld]`` (needs ``pip install -e .[opensim]``);
+``--weld`` uses the floating model with a WeldConstraint on the foot instead (did not finish in 50 min).
 """
 
 from __future__ import annotations
 
+import dataclasses
 import platform
 import re
 import sys
@@ -21,18 +31,22 @@ from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
+from scipy.interpolate import CubicHermiteSpline, CubicSpline
 
 from liftpin import opensim_tools
 from liftpin.export.frames import vec
 from liftpin.export.opensim_export import export_2d
 from liftpin.model import load_model
 from liftpin.problem.lift_problem import LiftProblem2D
+from liftpin.problem.splines import basis
 from liftpin.solve import predict
 from liftpin.subject import GRAVITY_M_S2, load_subject
 from liftpin.task import load_task
 
 REPO = Path(__file__).resolve().parents[1]
 OUT = REPO / "benchmarks" / "out" / "moco"
+GRIDS = ((10, 31), (20, 61), (40, 121))  # liftpin (control points, nodes)
+COMMON_GRID_S = 0.001  # [s] time step of the common re-evaluation
 
 
 def _ipopt_sizes(log: str) -> tuple[int | None, int | None]:
@@ -44,88 +58,149 @@ def _ipopt_sizes(log: str) -> tuple[int | None, int | None]:
     return int(nvar[-1]), int(neq[-1]) + (int(nin[-1]) if nin else 0)
 
 
-def main() -> None:
-    if not opensim_tools.available():
-        raise SystemExit("needs OpenSim: pip install -e '.[opensim]'")
-    task = load_task(REPO / "pipelines" / "moco_comparison_sagittal10_16kg.toml")
-    subject = load_subject(task.study.subject)
-    print(f"machine: {platform.machine()}, 2 cores assumed; python {platform.python_version()}")
+def effort_of_motion(prob: LiftProblem2D, duration: float, t: np.ndarray, q: np.ndarray, v: np.ndarray,
+                     a: np.ndarray) -> float:
+    """∫ Σ (τ/(τᵁ − τᴸ))² dt of a motion of the independent joints (arrays [time x joint], rad, rad/s, rad/s²),
+    with τ from liftpin's inverse dynamics (box included), trapezoid over ``t``."""
+    m = len(t)
+    weight = prob.task.motion.box_weight_N
+    z = np.hstack([q, v * duration, a * duration**2, np.full((m, 1), weight), np.full((m, 1), duration),
+                   np.ones((m, 1))])
+    fn = prob.report_function()
+    effort = np.array(fn.map(m)(z.T)[fn.name_out().index("effort")]).ravel()
+    return float(np.sum(0.5 * (effort[1:] + effort[:-1]) * np.diff(t)))
+
+
+def _common_times(duration: float) -> np.ndarray:
+    return np.linspace(0.0, duration, int(round(duration / COMMON_GRID_S)) + 1)
+
+
+def liftpin_run(task, subject, prob: LiftProblem2D, n_ctrl: int, n_nodes: int) -> dict:
+    grid = dataclasses.replace(task, solver=dataclasses.replace(task.solver, n_control_points=n_ctrl,
+                                                                n_nodes=n_nodes))
     t0 = time.perf_counter()
-    sol = predict(task, subject, progress=False)
-    t_liftpin = time.perf_counter() - t0
+    sol = predict(grid, subject, progress=False)
+    wall = time.perf_counter() - t0
     if not sol.success:
-        raise SystemExit("liftpin did not converge:\n" + sol.summary())
-    loaded = load_model("sagittal10", subject)
-    prob = LiftProblem2D(task, subject, loaded)
-    built, _ = prob.build()
-    out = OUT / f"intervals_{_intervals(task.solver.n_nodes)}"
-    out.mkdir(parents=True, exist_ok=True)
-    paths = export_2d(task, subject, sol.final.x, out)
-    model = loaded.model
+        raise SystemExit(f"liftpin ({n_ctrl} control points) did not converge:\n" + sol.summary())
+    duration = sol.lift_time_s
+    t = _common_times(duration)
+    b = basis(n_ctrl, t / duration)
+    ctrl = sol.final.x[: n_ctrl * prob.model2d.n].reshape(prob.model2d.n, n_ctrl).T
+    q, v, a = b.values @ ctrl, b.d1 @ ctrl / duration, b.d2 @ ctrl / duration**2
+    built, _ = LiftProblem2D(grid, subject, prob.loaded).build()
+    return {"tool": "liftpin", "mesh": f"{n_ctrl} ctrl pts / {n_nodes} nodes", "nx": built.nx, "ng": built.ng,
+            "iterations": sol.iterations, "wall_s": wall, "objective": sol.objective, "status": sol.final.status,
+            "common": effort_of_motion(prob, duration, t, q, v, a), "time": sol.trajectories["time"],
+            "q": {n: sol.trajectories["q"][:, j] for j, n in enumerate(sol.joint_names)}, "solution": sol}
+
+
+def moco_run(task, prob: LiftProblem2D, paths: dict, sol, intervals: int, weld: bool) -> dict:
+    model = prob.loaded.model
     data = model.createData()
     pin.framesForwardKinematics(model, data, pin.neutral(model))
-    foot_joint = model.getJointId("ankle_dorsiflexion")
     grip = model.frames[model.getFrameId("grip")]
     strength = prob.model2d.strength
     bounds = {d: (-js.factor * js.negative.peak_Nm, js.factor * js.positive.peak_Nm) for d, js in strength.items()}
     weights = {d: 1.0 / (hi - lo) ** 2 for d, (lo, hi) in bounds.items()}
-    tr = sol.trajectories
-    names = sol.joint_names
+    tr, names = sol.trajectories, sol.joint_names
     initial = {n: float(tr["q"][0, names.index(n)]) for n in names}
     final = {n: float(tr["q"][-1, names.index(n)]) for n in names}
-    if "--weld" in sys.argv:  # the floating model with a WeldConstraint (did not finish in 50 min, see README)
+    if weld:  # the floating model with a WeldConstraint
         where = {"model": str(paths["model"]), "foot": "foot",
-                 "foot_location": vec(data.oMi[foot_joint].translation).tolist()}
+                 "foot_location": vec(data.oMi[model.getJointId("ankle_dorsiflexion")].translation).tolist()}
     else:  # the same mechanism rooted at the foot: no kinematic constraint
         where = {"model": str(paths["feet_rooted_model"])}
-    intervals = _intervals(task.solver.n_nodes)
     moco = opensim_tools.run(
         "moco_lift", _log=True, **where, forearm="forearm", grip=vec(grip.placement.translation).tolist(),
         box_mass=task.motion.box_weight_N / GRAVITY_M_S2, duration=task.motion.lift_time_s, intervals=intervals,
         bounds=bounds, weights=weights, initial=initial, final=final, fixed={"mtp_extension": 0.0},
         tolerance=task.solver.tol, max_iterations=3000)
-    mv, mc = _ipopt_sizes(moco["log"])
-    print()
-    print(f"{'':<10}{'variables':>10}{'constraints':>13}{'iterations':>12}{'wall s':>9}{'objective':>12}  status")
-    print(f"{'liftpin':<10}{built.nx:>10}{built.ng:>13}{sol.iterations:>12}{t_liftpin:>9.2f}{sol.objective:>12.5f}  "
-          f"{sol.final.status} (build {sol.build_s:.2f} s + initial guess + solve {sol.solve_s:.2f} s)")
-    print(f"Moco mesh: {_intervals(task.solver.n_nodes)} Hermite-Simpson intervals")
-    print(f"{'Moco':<10}{mv or '?':>10}{mc or '?':>13}{moco['iterations']:>12}{moco['solve_s']:>9.2f}"
-          f"{moco['objective']:>12.5f}  {moco['status']}")
-    print(f"time ratio Moco / liftpin: {moco['solve_s'] / t_liftpin:.1f}x; objective difference "
-          f"{(moco['objective'] - sol.objective) / sol.objective * 100:+.2f} % (Moco relative to liftpin)")
-    figure = out / "moco_vs_liftpin.png"
-    _plot(sol, moco, figure)
-    print(f"figure: {figure}")
-    print("Remaining differences: liftpin finds the end postures from the box locations, Moco is given them; "
-          "liftpin bounds the spline control points by the joint ranges (the trajectory stays inside), Moco the "
-          "states at its grid points; liftpin's motion is a cubic B-spline with 10 control points, Moco's a "
-          "Hermite-Simpson collocation; liftpin's effort is a trapezoidal sum over its nodes, Moco's a quadrature "
-          "over its grid. Constraints that Moco does not have are switched off in the pipeline's [constraints].")
+    nx, ng = _ipopt_sizes(moco["log"])
+    # common metric: Moco's states as cubic Hermite splines (values with their speeds), accelerations from a
+    # cubic spline through the speeds
+    t_m = np.array(moco["time"])
+    duration = float(t_m[-1])
+    t = _common_times(duration)
+    cols = prob.model2d.coords.independent
+    q = np.column_stack([CubicHermiteSpline(t_m, moco["coordinates"][c], moco["speeds"][c])(t) for c in cols])
+    v = np.column_stack([CubicHermiteSpline(t_m, moco["coordinates"][c], moco["speeds"][c]).derivative()(t)
+                         for c in cols])
+    a = np.column_stack([CubicSpline(t_m, moco["speeds"][c]).derivative()(t) for c in cols])
+    return {"tool": "Moco", "mesh": f"{intervals} HS intervals", "nx": nx, "ng": ng,
+            "iterations": moco["iterations"], "wall_s": moco["solve_s"], "objective": moco["objective"],
+            "status": moco["status"], "common": effort_of_motion(prob, duration, t, q, v, a), "time": t_m,
+            "q": {c: np.array(vals) for c, vals in moco["coordinates"].items()}}
 
 
-def _intervals(n_nodes: int) -> int:
+def main() -> None:
+    if not opensim_tools.available():
+        raise SystemExit("needs OpenSim: pip install -e '.[opensim]'")
+    intervals = [15]
     if "--intervals" in sys.argv:
-        return int(sys.argv[sys.argv.index("--intervals") + 1])
-    return (n_nodes - 1) // 2
+        k = sys.argv.index("--intervals") + 1
+        intervals = []
+        while k < len(sys.argv) and sys.argv[k].isdigit():
+            intervals.append(int(sys.argv[k]))
+            k += 1
+    task = load_task(REPO / "pipelines" / "moco_comparison_sagittal10_16kg.toml")
+    subject = load_subject(task.study.subject)
+    print(f"machine: {platform.machine()}, {platform.processor() or 'cpu'}, python {platform.python_version()}; "
+          "each solver single-threaded, run one after the other")
+    prob = LiftProblem2D(task, subject, load_model("sagittal10", subject))
+    runs = [liftpin_run(task, subject, prob, n_ctrl, n_nodes) for n_ctrl, n_nodes in GRIDS]
+    base = runs[0]["solution"]
+    OUT.mkdir(parents=True, exist_ok=True)
+    paths = export_2d(task, subject, base.final.x, OUT / "export")
+    for n in intervals:
+        runs.append(moco_run(task, prob, paths, base, n, "--weld" in sys.argv))
+    print()
+    print(f"{'tool':<8}{'mesh':<26}{'variables':>10}{'constraints':>12}{'iterations':>11}{'wall s':>9}"
+          f"{'objective':>11}{'common':>9}  status")
+    for r in runs:
+        print(f"{r['tool']:<8}{r['mesh']:<26}{r['nx'] or '?':>10}{r['ng'] or '?':>12}{r['iterations']:>11}"
+              f"{r['wall_s']:>9.2f}{r['objective']:>11.5f}{r['common']:>9.5f}  {r['status']}")
+    print("(objective: each tool's own; common: the effort the motion needs, by liftpin's inverse dynamics on a "
+          f"{COMMON_GRID_S * 1000:g} ms grid)")
+    print()
+    lift = [r for r in runs if r["tool"] == "liftpin"]
+    for r in (r for r in runs if r["tool"] == "Moco"):
+        same = lift[0]
+        print(f"Moco {r['mesh']}: {r['wall_s'] / same['wall_s']:.1f}x the time of liftpin {same['mesh']} "
+              f"(common effort {r['common']:.5f} vs {same['common']:.5f})")
+        better = [x for x in lift if x["common"] <= r["common"]]
+        if better:
+            best = min(better, key=lambda x: x["wall_s"])
+            print(f"  fastest liftpin run at an equal or better common effort: {best['mesh']}, "
+                  f"{r['wall_s'] / best['wall_s']:.1f}x faster")
+        else:
+            print("  no liftpin run reaches its common effort")
+    figure = OUT / "moco_vs_liftpin.png"
+    _plot(runs, figure)
+    print(f"figure: {figure}")
+    print("Remaining differences: liftpin bounds the spline control points by the joint ranges (the trajectory "
+          "stays inside), Moco the states at its grid points; liftpin's motion is a cubic B-spline, Moco's a "
+          "Hermite-Simpson collocation; each tool's own objective is a quadrature on its own grid (liftpin: "
+          "trapezoid over its nodes). The liftpin constraints Moco's problem lacks are switched off in the "
+          "pipeline's [constraints].")
 
 
-def _plot(sol, moco: dict, path: Path) -> None:
+def _plot(runs: list[dict], path: Path) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    tr = sol.trajectories
     fig, axes = plt.subplots(2, 3, figsize=(13, 6.5), sharex=True)
     joints = ["spine_flexion", "shoulder_flexion", "elbow_flexion", "hip_flexion", "knee_flexion",
               "ankle_dorsiflexion"]
     for ax, joint in zip(axes.ravel(), joints, strict=True):
-        ax.plot(tr["time"], np.degrees(tr["q"][:, sol.joint_names.index(joint)]), label="liftpin")
-        ax.plot(moco["time"], np.degrees(moco["coordinates"][joint]), "--", label="Moco")
+        for r in runs:
+            style = "-" if r["tool"] == "liftpin" else "--"
+            ax.plot(r["time"], np.degrees(r["q"][joint]), style, label=f"{r['tool']} {r['mesh']}")
         ax.set_title(joint)
         ax.grid(alpha=0.3)
-    axes[0, 0].legend()
+    axes[0, 0].legend(fontsize=7)
     fig.supxlabel("time [s]")
     fig.supylabel("angle [deg]")
     fig.tight_layout()

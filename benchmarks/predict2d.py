@@ -2,7 +2,8 @@
 
 Run: ``python benchmarks/predict2d.py``. Each pipeline is solved with the node derivatives interpreted by
 CasADi's virtual machine and compiled to C (``solver.compile``; the compile time is reported separately, since
-the library is cached on disk and later builds reuse it).
+the library is cached on disk and later builds reuse it), with the between-node refinement (the default) and,
+for comparison, with constraints at the nodes only.
 """
 
 from __future__ import annotations
@@ -41,18 +42,23 @@ def main() -> None:
             t0 = time.perf_counter()
             LiftProblem2D(task, subject, load_model(task.study.model, subject)).build()
             compile_s = time.perf_counter() - t0
-            for mode, compiled, threads in (("interpreted", False, 1), ("compiled", True, 1),
-                                            ("compiled x2 thr", True, 2)):
+            for mode, compiled, threads, refine in (("interpreted", False, 1, True), ("compiled", True, 1, True),
+                                                    ("compiled x2 thr", True, 2, True),
+                                                    ("compiled, nodes", True, 1, False)):
                 task = dataclasses.replace(base, solver=dataclasses.replace(
-                    base.solver, compile=compiled, threads=threads, progress=False))
+                    base.solver, compile=compiled, threads=threads, progress=False, refine=refine))
                 t0 = time.perf_counter()
                 sol = predict(task, subject)
                 total = time.perf_counter() - t0
                 print(f"{base.study.name:<28}{mode:<16}{built.nx:>6}{built.ng:>7}{sol.iterations:>7}"
                       f"{sol.build_s:>9.2f}{sol.solve_s:>9.2f}{total:>9.2f}  {sol.weight_N:6.1f}  "
-                      f"{sol.lift_time_s:5.3f}  ({len(sol.runs)} IPOPT runs, {'ok' if sol.success else 'FAILED'})")
+                      f"{sol.lift_time_s:5.3f}  ({len(sol.runs)} IPOPT runs, "
+                      f"{sol.check_grid['constraint_only_nodes']} constraint-only nodes, "
+                      f"{'ok' if sol.success else 'FAILED'})")
         print(f"{'':<28}first compile of the node derivatives (cold cache): {compile_s:.1f} s")
-    print("total = build + initial guess (posture prediction) + all IPOPT runs + dense re-evaluation")
+    print("total = build + initial guess (posture prediction) + all IPOPT runs (refinement re-solves included) + "
+          "dense re-evaluation; build includes the rebuilds of the refinement; vars/cons: the first build")
+    print("'nodes': constraints at the evaluation nodes only (solver.refine = false), not checked between them")
 
 
 if __name__ == "__main__":

@@ -177,9 +177,10 @@ def _moco_lift(model: str, forearm: str, grip: list[float], box_mass: float, dur
     names = list(solution.getStateNames())
     states = np.array(solution.getStatesTrajectoryMat())
     values = {n.split("/")[-2]: states[:, names.index(n)].tolist() for n in names if n.endswith("/value")}
+    speeds = {n.split("/")[-2]: states[:, names.index(n)].tolist() for n in names if n.endswith("/speed")}
     return {"ok": bool(ok), "status": solution.getStatus(), "iterations": int(solution.getNumIterations()),
             "solve_s": elapsed, "objective": float(solution.getObjective()), "time": times.tolist(),
-            "coordinates": values, "n_variables": None}
+            "coordinates": values, "speeds": speeds, "n_variables": None}
 
 
 def _main(argv: list[str]) -> int:

@@ -123,22 +123,23 @@ def _run(label: str, built, x0, p, lbx, ubx, progress: bool, lam_g0=None, lam_x0
     return run
 
 
-WARM_START = {  # IPOPT options of a re-solve from a solution and its multipliers
-    "ipopt.warm_start_init_point": "yes", "ipopt.warm_start_bound_push": 1e-8,
-    "ipopt.warm_start_slack_bound_push": 1e-8, "ipopt.warm_start_mult_bound_push": 1e-8, "ipopt.mu_init": 1e-6,
+WARM_START = {  # IPOPT options of a re-solve from a solution and its multipliers (the refinement runs)
+    "ipopt.warm_start_init_point": "yes", "ipopt.warm_start_bound_push": 1e-6,
+    "ipopt.warm_start_slack_bound_push": 1e-6, "ipopt.warm_start_mult_bound_push": 1e-6, "ipopt.mu_init": 1e-4,
 }
 
 
 class Refiner:
     """Between-node constraint check of a 2D problem (see :class:`liftpin.task.Solver`): after a run, adds the
     times where a node constraint is exceeded on the check grid as constraint-only nodes, rebuilds and re-solves
-    from the run's solution, until the check grid is clean or ``max_refinements`` is reached."""
+    from the run's solution and multipliers (IPOPT warm start, so the re-solve corrects the optimum it starts
+    from instead of wandering to another one), until the check grid is clean or ``max_refinements`` is
+    reached."""
 
     def __init__(self, prob: LiftProblem2D, lbx: np.ndarray, ubx: np.ndarray, progress: bool) -> None:
         self.prob, self.lbx, self.ubx, self.progress = prob, lbx, ubx, progress
         self.build_s = 0.0  # time spent rebuilding [s]
         self.rounds = 0
-        self.warm_multipliers = False
 
     def __call__(self, label: str, built, run: SolverRun, p) -> tuple[list[SolverRun], object]:
         sv = self.prob.task.solver
@@ -151,13 +152,13 @@ class Refiner:
                 break
             t0 = time.perf_counter()
             self.prob.set_constraint_times(list(self.prob.extra_s) + new)
-            built, _ = self.prob.build(WARM_START if self.warm_multipliers else None)
+            built, _ = self.prob.build(WARM_START)
             self.build_s += time.perf_counter() - t0
             self.rounds += 1
             old = dict(zip(run.names, run.lam_g, strict=True))
-            lam_g0 = np.array([old.get(name, 0.0) for name in built.names])
-            warm = (lam_g0, run.lam_x) if self.warm_multipliers else (None, None)
-            run = _run(f"{label} +{len(new)} nodes", built, run.x, p, self.lbx, self.ubx, self.progress, *warm)
+            lam_g0 = np.array([old.get(name, 0.0) for name in built.names])  # new rows start at 0
+            run = _run(f"{label} +{len(new)} nodes", built, run.x, p, self.lbx, self.ubx, self.progress, lam_g0,
+                       run.lam_x)
             runs.append(run)
         return runs, built
 
