@@ -2,7 +2,8 @@
 
 Both solve: the 10-DOF model of the reference subject (Moco on the .osim that liftpin exports), a 16 kg box,
 lift time 1.5 s, constant torque bounds (each joint's peak isometric strength, doubled for the paired joints),
-the effort objective ∫ Σ (τ/(τᵁ − τᴸ))² dt, the same start and end postures with zero velocity, the feet fixed
+the effort objective ∫ Σ (τ/(τᵁ − τᴸ))² dt, the same start and end postures with zero velocity (those liftpin
+chooses on its base grid when only the box locations are imposed, then fixed for every run), the feet fixed
 (liftpin: eliminated exactly; Moco: the exported model rooted at the foot, ``<name>_feet_rooted.osim``, so no
 kinematic constraint), MTP held at 0, node-only constraints (``[solver] refine = false``, as Moco bounds its
 controls at its grid points).
@@ -13,8 +14,9 @@ base grid; more with ``--intervals 15 30 60``). Each solution is then re-evaluat
 torques its motion needs (liftpin's inverse dynamics on a 1 ms grid; Moco's states interpolated by cubic Hermite
 splines, as its transcription assumes) integrated into the same effort. The script prints sizes, iterations,
 wall time, each tool's own objective and the re-evaluated effort, then, for every Moco run, the fastest liftpin
-run whose re-evaluated effort is at least as good, and the time ratio. Moco runs in a subprocess (OpenSim and
-the casadi wheel cannot share a process).
+run whose re-evaluated effort is at least as good, and the time ratio. liftpin's wall time (build, initial guess,
+solve, dense re-evaluation) is the median of three runs; Moco's is its ``solve()`` once. Moco runs in a
+subprocess (OpenSim and the casadi wheel cannot share a process).
 
 Run: ``python benchmarks/moco_baseline.py [--intervals N ...] [--weld]`` (needs ``pip install -e .[opensim]``);
 ``--weld`` uses the floating model with a WeldConstraint on the foot instead (did not finish in 50 min).
@@ -47,6 +49,7 @@ REPO = Path(__file__).resolve().parents[1]
 OUT = REPO / "benchmarks" / "out" / "moco"
 GRIDS = ((10, 31), (20, 61), (40, 121))  # liftpin (control points, nodes)
 COMMON_GRID_S = 0.001  # [s] time step of the common re-evaluation
+REPEATS = 3  # liftpin runs per grid (median wall time; Moco, at tens of seconds per run, is timed once)
 
 
 def _ipopt_sizes(log: str) -> tuple[int | None, int | None]:
@@ -58,16 +61,25 @@ def _ipopt_sizes(log: str) -> tuple[int | None, int | None]:
     return int(nvar[-1]), int(neq[-1]) + (int(nin[-1]) if nin else 0)
 
 
-def effort_of_motion(prob: LiftProblem2D, duration: float, t: np.ndarray, q: np.ndarray, v: np.ndarray,
-                     a: np.ndarray) -> float:
-    """∫ Σ (τ/(τᵁ − τᴸ))² dt of a motion of the independent joints (arrays [time x joint], rad, rad/s, rad/s²),
-    with τ from liftpin's inverse dynamics (box included), trapezoid over ``t``."""
-    m = len(t)
+def inverse_dynamics(prob: LiftProblem2D, duration: float, q: np.ndarray, v: np.ndarray,
+                     a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """liftpin's torques [time x independent joint] (N·m) and effort Σ (τ/(τᵁ − τᴸ))² [time] of a motion of the
+    independent joints (arrays [time x joint], rad, rad/s, rad/s²), box included."""
+    m = len(q)
     weight = prob.task.motion.box_weight_N
     z = np.hstack([q, v * duration, a * duration**2, np.full((m, 1), weight), np.full((m, 1), duration),
                    np.ones((m, 1))])
     fn = prob.report_function()
-    effort = np.array(fn.map(m)(z.T)[fn.name_out().index("effort")]).ravel()
+    out = fn.map(m)(z.T)
+    tau = np.array(out[fn.name_out().index("tau")]).T
+    rows = [prob.model2d.v_index[c] for c in prob.model2d.coords.independent]
+    return tau[:, rows], np.array(out[fn.name_out().index("effort")]).ravel()
+
+
+def effort_of_motion(prob: LiftProblem2D, duration: float, t: np.ndarray, q: np.ndarray, v: np.ndarray,
+                     a: np.ndarray) -> float:
+    """∫ Σ (τ/(τᵁ − τᴸ))² dt of a motion (see :func:`inverse_dynamics`), trapezoid over ``t``."""
+    effort = inverse_dynamics(prob, duration, q, v, a)[1]
     return float(np.sum(0.5 * (effort[1:] + effort[:-1]) * np.diff(t)))
 
 
@@ -78,9 +90,12 @@ def _common_times(duration: float) -> np.ndarray:
 def liftpin_run(task, subject, prob: LiftProblem2D, n_ctrl: int, n_nodes: int) -> dict:
     grid = dataclasses.replace(task, solver=dataclasses.replace(task.solver, n_control_points=n_ctrl,
                                                                 n_nodes=n_nodes))
-    t0 = time.perf_counter()
-    sol = predict(grid, subject, progress=False)
-    wall = time.perf_counter() - t0
+    walls = []
+    for _ in range(REPEATS):  # wall time: the median of REPEATS identical runs
+        t0 = time.perf_counter()
+        sol = predict(grid, subject, progress=False)
+        walls.append(time.perf_counter() - t0)
+    wall = float(np.median(walls))
     if not sol.success:
         raise SystemExit(f"liftpin ({n_ctrl} control points) did not converge:\n" + sol.summary())
     duration = sol.lift_time_s
@@ -117,20 +132,44 @@ def moco_run(task, prob: LiftProblem2D, paths: dict, sol, intervals: int, weld: 
         bounds=bounds, weights=weights, initial=initial, final=final, fixed={"mtp_extension": 0.0},
         tolerance=task.solver.tol, max_iterations=3000)
     nx, ng = _ipopt_sizes(moco["log"])
-    # common metric: Moco's states as cubic Hermite splines (values with their speeds), accelerations from a
-    # cubic spline through the speeds
     t_m = np.array(moco["time"])
     duration = float(t_m[-1])
-    t = _common_times(duration)
     cols = prob.model2d.coords.independent
-    q = np.column_stack([CubicHermiteSpline(t_m, moco["coordinates"][c], moco["speeds"][c])(t) for c in cols])
-    v = np.column_stack([CubicHermiteSpline(t_m, moco["coordinates"][c], moco["speeds"][c]).derivative()(t)
-                         for c in cols])
-    a = np.column_stack([CubicSpline(t_m, moco["speeds"][c]).derivative()(t) for c in cols])
+    qm, um, am = (np.column_stack([moco[key][c] for c in cols]) for key in ("coordinates", "speeds",
+                                                                           "accelerations"))
+    # model check: liftpin's inverse dynamics of Moco's states and (forward-dynamics) accelerations at Moco's
+    # grid points against Moco's controls
+    tau, effort_pts = inverse_dynamics(prob, duration, qm, um, am)
+    controls = np.column_stack([moco["controls"][c] for c in cols])
+    # common metric: Moco's states as cubic Hermite splines (values with speeds, speeds with accelerations)
+    t = _common_times(duration)
+    q = np.column_stack([CubicHermiteSpline(t_m, qm[:, j], um[:, j])(t) for j in range(len(cols))])
+    v = np.column_stack([CubicHermiteSpline(t_m, um[:, j], am[:, j])(t) for j in range(len(cols))])
+    a = np.column_stack([CubicHermiteSpline(t_m, um[:, j], am[:, j]).derivative()(t) for j in range(len(cols))])
+    # how far Moco's speeds are from the time derivative of its values (a cubic spline through the values)
+    dq = np.column_stack([CubicSpline(t_m, qm[:, j]).derivative()(t_m) for j in range(len(cols))])
     return {"tool": "Moco", "mesh": f"{intervals} HS intervals", "nx": nx, "ng": ng,
             "iterations": moco["iterations"], "wall_s": moco["solve_s"], "objective": moco["objective"],
             "status": moco["status"], "common": effort_of_motion(prob, duration, t, q, v, a), "time": t_m,
-            "q": {c: np.array(vals) for c, vals in moco["coordinates"].items()}}
+            "q": {c: np.array(vals) for c, vals in moco["coordinates"].items()},
+            "control_vs_id_Nm": float(np.abs(tau - controls).max()),
+            "effort_at_points": float(np.sum(0.5 * (effort_pts[1:] + effort_pts[:-1]) * np.diff(t_m))),
+            "speed_vs_dq_rad_s": float(np.abs(dq - um).max()), "raw": moco}
+
+
+def _rebuilt_effort(prob: LiftProblem2D, sol, n_points: int) -> float:
+    """The common effort of a liftpin solution known only at ``n_points`` times (values, speeds, accelerations),
+    rebuilt with the cubic Hermite splines used for Moco's solutions: checks the reconstruction itself."""
+    duration, n_ctrl, n = sol.lift_time_s, prob.layout.n_ctrl, prob.model2d.n
+    ctrl = sol.final.x[: n_ctrl * n].reshape(n, n_ctrl).T
+    tm = np.linspace(0.0, duration, n_points)
+    b = basis(n_ctrl, tm / duration)
+    qm, um, am = b.values @ ctrl, b.d1 @ ctrl / duration, b.d2 @ ctrl / duration**2
+    t = _common_times(duration)
+    q = np.column_stack([CubicHermiteSpline(tm, qm[:, j], um[:, j])(t) for j in range(n)])
+    v = np.column_stack([CubicHermiteSpline(tm, um[:, j], am[:, j])(t) for j in range(n)])
+    a = np.column_stack([CubicHermiteSpline(tm, um[:, j], am[:, j]).derivative()(t) for j in range(n)])
+    return effort_of_motion(prob, duration, t, q, v, a)
 
 
 def main() -> None:
@@ -147,9 +186,21 @@ def main() -> None:
     subject = load_subject(task.study.subject)
     print(f"machine: {platform.machine()}, {platform.processor() or 'cpu'}, python {platform.python_version()}; "
           "each solver single-threaded, run one after the other")
+    # the start and end postures: liftpin's own choice on the base grid (only the box location is imposed), then
+    # fixed for every run of both tools, so that all solve the same problem
+    first = predict(task, subject, progress=False)
+    if not first.success:
+        raise SystemExit("liftpin did not converge:\n" + first.summary())
+    cols = list(first.joint_names)
+    independent = LiftProblem2D(task, subject, load_model("sagittal10", subject)).model2d.coords.independent
+    ends = {f"{label}_posture_rad": {c: float(first.trajectories["q"][k, cols.index(c)]) for c in independent}
+            for label, k in (("start", 0), ("end", -1))}
+    task = dataclasses.replace(task, motion=dataclasses.replace(task.motion, **ends))
     prob = LiftProblem2D(task, subject, load_model("sagittal10", subject))
     runs = [liftpin_run(task, subject, prob, n_ctrl, n_nodes) for n_ctrl, n_nodes in GRIDS]
     base = runs[0]["solution"]
+    print(f"reconstruction check: liftpin's base motion sampled at 31 points and rebuilt like Moco's gives a common "
+          f"effort of {_rebuilt_effort(prob, base, 31):.5f} (exact {runs[0]['common']:.5f})")
     OUT.mkdir(parents=True, exist_ok=True)
     paths = export_2d(task, subject, base.final.x, OUT / "export")
     for n in intervals:
@@ -162,6 +213,15 @@ def main() -> None:
               f"{r['wall_s']:>9.2f}{r['objective']:>11.5f}{r['common']:>9.5f}  {r['status']}")
     print("(objective: each tool's own; common: the effort the motion needs, by liftpin's inverse dynamics on a "
           f"{COMMON_GRID_S * 1000:g} ms grid)")
+    for r in (r for r in runs if r["tool"] == "Moco"):
+        print(f"Moco {r['mesh']}: liftpin ID of Moco's states and accelerations at its grid points reproduces its "
+              f"controls within {r['control_vs_id_Nm']:.3g} N·m (effort at its points {r['effort_at_points']:.5f}); "
+              f"its speeds differ from the derivative of a spline through its values by up to "
+              f"{r['speed_vs_dq_rad_s']:.3g} rad/s")
+    import json
+
+    (OUT / "runs.json").write_text(json.dumps(
+        [{k: v for k, v in r.items() if k not in ("solution", "q", "time")} for r in runs], default=float))
     print()
     lift = [r for r in runs if r["tool"] == "liftpin"]
     for r in (r for r in runs if r["tool"] == "Moco"):

@@ -96,3 +96,57 @@ def test_disabled_constraints_are_freed_and_unknown_names_rejected() -> None:
     data["constraints"] = {"disabled": ["cop_in_feet"]}
     with pytest.raises(UnknownNameError, match="cop_in_foot"):
         LiftProblem2D(task_from_dict(data), reference_subject(), load_model("sagittal10"))
+
+
+def test_check_tolerances_are_validated_and_constraint_only_nodes_carry_no_objective() -> None:
+    import numpy as np
+
+    from liftpin.exceptions import InvalidFieldError
+    from liftpin.model import load_model
+    from liftpin.problem.lift_problem import LiftProblem2D
+    from liftpin.subject import reference_subject
+
+    data = copy.deepcopy(BASE)
+    data["solver"] = {"check_tolerances": {"strength_upper": -1.0}}
+    with pytest.raises(InvalidFieldError, match="check_tolerances.strength_upper"):
+        task_from_dict(data)
+    data["solver"] = {"check_tolerances": {"strenght_upper": 1e-6}}
+    with pytest.raises(UnknownNameError, match="strength_upper"):
+        LiftProblem2D(task_from_dict(data), reference_subject(), load_model("sagittal10"))
+    data["solver"] = {}
+    prob = LiftProblem2D(task_from_dict(data), reference_subject(), load_model("sagittal10"))
+    w0 = prob.weights.copy()
+    prob.set_constraint_times([0.123, 0.5 + 1e-3, 0.123])
+    assert prob.spline.n_nodes == len(w0) + 2 and prob.node_lbg.shape[1] == len(w0) + 2
+    assert np.isclose(prob.weights.sum(), 1.0) and np.allclose(prob.weights[prob.weights > 0], w0[w0 > 0])
+    assert [lab for lab in prob.node_labels if lab.startswith("s=")] == ["s=0.12300", "s=0.50100"]
+    # the table-edge clearance is released at the very end only (the box rests on the table there)
+    k = prob.node_names.index("box_clears_table")
+    assert np.isinf(prob.node_lbg[k, -1]) and np.all(np.isfinite(prob.node_lbg[k, :-1]))
+
+
+def test_fixed_start_and_end_postures_bound_the_end_control_points() -> None:
+    from liftpin.exceptions import InvalidFieldError
+    from liftpin.model import load_model
+    from liftpin.problem.lift_problem import LiftProblem2D
+    from liftpin.subject import reference_subject
+
+    data = copy.deepcopy(BASE)
+    data["motion"] = {"start_posture_rad": {"knee_flexion": 1.2}, "end_posture_rad": {"hip_flexion": 0.3}}
+    prob = LiftProblem2D(task_from_dict(data), reference_subject(), load_model("sagittal10"))
+    lbx, ubx = prob.bounds()
+    lay, ind = prob.layout, prob.model2d.coords.independent
+    k = lay.p_index(0, ind.index("knee_flexion"))
+    assert lbx[k] == ubx[k] == 1.2
+    k = lay.p_index(lay.n_ctrl - 1, ind.index("hip_flexion"))
+    assert lbx[k] == ubx[k] == 0.3
+    assert lbx[lay.p_index(1, ind.index("knee_flexion"))] < ubx[lay.p_index(1, ind.index("knee_flexion"))]
+    data["motion"] = {"start_posture_rad": {"knee": 1.2}}
+    with pytest.raises(UnknownNameError, match="knee_flexion"):
+        LiftProblem2D(task_from_dict(data), reference_subject(), load_model("sagittal10")).bounds()
+    data["motion"] = {"start_posture_rad": {"knee_flexion": 3.0}}
+    with pytest.raises(InvalidFieldError, match="start_posture_rad.knee_flexion"):
+        LiftProblem2D(task_from_dict(data), reference_subject(), load_model("sagittal10")).bounds()
+    data["motion"] = {"end_posture_rad": {"knee_flexion": "bent"}}
+    with pytest.raises(InvalidFieldError, match="end_posture_rad.knee_flexion"):
+        task_from_dict(data)

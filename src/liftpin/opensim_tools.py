@@ -178,9 +178,34 @@ def _moco_lift(model: str, forearm: str, grip: list[float], box_mass: float, dur
     states = np.array(solution.getStatesTrajectoryMat())
     values = {n.split("/")[-2]: states[:, names.index(n)].tolist() for n in names if n.endswith("/value")}
     speeds = {n.split("/")[-2]: states[:, names.index(n)].tolist() for n in names if n.endswith("/speed")}
+    controls = np.array(solution.getControlsTrajectoryMat())
+    control_names = [n.split("/")[-1].removesuffix("_actuator") for n in solution.getControlNames()]
+    # the model's own accelerations at every grid point (forward dynamics with Moco's states and controls)
+    state = m.initSystem()
+    forces = m.getForceSet()
+    actuators = {}
+    for i in range(forces.getSize()):
+        act = osim.ScalarActuator.safeDownCast(forces.get(i))
+        if act is not None:
+            actuators[act.getName().removesuffix("_actuator")] = act
+            act.overrideActuation(state, True)
+    accelerations = {c: [] for c in values}
+    for k, t in enumerate(times):
+        state.setTime(float(t))
+        for i in range(coords.getSize()):
+            c = coords.get(i)
+            c.setValue(state, values[c.getName()][k], False)
+            c.setSpeedValue(state, speeds[c.getName()][k])
+        for j, name in enumerate(control_names):
+            actuators[name].setOverrideActuation(state, float(controls[k, j]))
+        m.realizeAcceleration(state)
+        for i in range(coords.getSize()):
+            c = coords.get(i)
+            accelerations[c.getName()].append(c.getAccelerationValue(state))
     return {"ok": bool(ok), "status": solution.getStatus(), "iterations": int(solution.getNumIterations()),
             "solve_s": elapsed, "objective": float(solution.getObjective()), "time": times.tolist(),
-            "coordinates": values, "speeds": speeds, "n_variables": None}
+            "coordinates": values, "speeds": speeds, "accelerations": accelerations,
+            "controls": {n: controls[:, j].tolist() for j, n in enumerate(control_names)}, "n_variables": None}
 
 
 def _main(argv: list[str]) -> int:

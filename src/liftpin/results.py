@@ -102,6 +102,7 @@ def result_dict(sol: Solution, task: LiftTask) -> dict[str, object]:
             "build_s": sol.build_s,
             "solve_s": sol.solve_s,
             "runs": [{"label": r.label, "status": r.status, "iterations": r.iterations, "solve_s": r.solve_s,
+                      "superseded": r.superseded,
                       "objective": r.objective} for r in sol.runs],
         },
         "max_constraint_violation": sol.max_violation,

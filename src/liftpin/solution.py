@@ -28,6 +28,7 @@ class SolverRun:
     lam_g: np.ndarray
     lam_x: np.ndarray | None = None
     names: list[str] | None = None  # constraint row names of the problem this run solved
+    superseded: bool = False  # a failed refinement re-solve, repeated from the same point (see solve.Refiner)
 
     @property
     def converged(self) -> bool:
@@ -82,7 +83,7 @@ class Solution:
 
     @property
     def success(self) -> bool:
-        return all(r.converged for r in self.runs) and not self.violated
+        return all(r.converged for r in self.runs if not r.superseded) and not self.violated
 
     @property
     def iterations(self) -> int:

@@ -51,7 +51,8 @@ GUESSES = {  # seeds of the posture prediction [rad] by joint; each is tried, th
 
 def predict_posture(prob: LiftProblem2D, box_x: float, box_bottom_z: float, weight_N: float,  # noqa: N803
                     seed: str) -> np.ndarray:
-    """Static posture [rad] of the independent joints holding the box at the given location."""
+    """Static posture [rad] of the independent joints holding the box at the given location (``seed``: "low"
+    for the start, "high" for the end; the matching fixed posture of the task, if any, is respected)."""
     m = prob.model2d
     n = m.n
     q = ca.SX.sym("q", n)
@@ -67,8 +68,11 @@ def predict_posture(prob: LiftProblem2D, box_x: float, box_bottom_z: float, weig
         lbg[k] = -np.inf
     lbx, ubx = prob.bounds()
     lay = prob.layout
-    lo = np.array([lbx[lay.p_index(0, j)] for j in range(n)])
-    hi = np.array([ubx[lay.p_index(0, j)] for j in range(n)])
+    row = 0 if seed == "low" else lay.n_ctrl - 1  # the start's or the end's bounds (a fixed posture, if given)
+    lo = np.array([lbx[lay.p_index(row, j)] for j in range(n)])
+    hi = np.array([ubx[lay.p_index(row, j)] for j in range(n)])
+    if np.all(lo == hi):  # the whole posture is given
+        return lo
     opts = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes", "ipopt.max_iter": 500}
     # phase 1: get the grip as close to the target as the other constraints allow; phase 2: impose the target
     n_node = len(prob.node_names)
@@ -157,9 +161,18 @@ class Refiner:
             self.rounds += 1
             old = dict(zip(run.names, run.lam_g, strict=True))
             lam_g0 = np.array([old.get(name, 0.0) for name in built.names])  # new rows start at 0
+            previous = run
             run = _run(f"{label} +{len(new)} nodes", built, run.x, p, self.lbx, self.ubx, self.progress, lam_g0,
                        run.lam_x)
             runs.append(run)
+            if not run.converged:  # the warm start failed: the same problem from the same point, cold
+                run.superseded = True
+                t0 = time.perf_counter()
+                built, _ = self.prob.build()
+                self.build_s += time.perf_counter() - t0
+                run = _run(f"{label} +{len(new)} nodes, cold", built, previous.x, p, self.lbx, self.ubx,
+                           self.progress)
+                runs.append(run)
         return runs, built
 
 
@@ -215,7 +228,7 @@ def predict(task: LiftTask, subject: Subject | None = None, progress: bool | Non
     mo = task.motion
     w0 = mo.box_weight_N if task.objective.kind == "min_effort" else max(mo.weight_bounds_N[0], 50.0)
     t0 = mo.lift_time_s or float(np.clip(1.5, *mo.lift_time_bounds_s))
-    x0 = initial_guess(prob, w0, t0)
+    x0 = np.clip(initial_guess(prob, w0, t0), lbx, ubx)  # (fixed start/end postures, if any)
     refiner = Refiner(prob, lbx, ubx, progress)
     runs, norm, built = solve_sequence(built, x0, lbx, ubx, task, lambda x: WEIGHT_SCALE_N * x[lay.w_index],
                                        progress, refine=refiner)

@@ -9,6 +9,7 @@ grip point lies under the box centre.
 
 from __future__ import annotations
 
+import math
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -79,14 +80,27 @@ class Feet:
 
 @dataclass(frozen=True)
 class Motion:
-    """Lift time and box weight: fixed values or bounds of the design variables."""
+    """Lift time and box weight: fixed values or bounds of the design variables.
+
+    ``start_posture_rad`` / ``end_posture_rad`` optionally fix joint angles [rad] of the start and end postures
+    (joint name = angle; 2D independent joints, within their ranges); unnamed joints stay free, as the postures
+    otherwise are (only the box location is imposed)."""
 
     lift_time_s: float | None = None
     lift_time_bounds_s: tuple[float, float] = (0.5, 3.0)
     box_weight_N: float | None = None  # noqa: N815
     weight_bounds_N: tuple[float, float] = (0.0, 1500.0)  # noqa: N815
+    start_posture_rad: dict[str, float] = field(default_factory=dict)
+    end_posture_rad: dict[str, float] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
+        for label in ("start_posture_rad", "end_posture_rad"):
+            value = getattr(self, label)
+            if not isinstance(value, dict):
+                raise InvalidFieldError(label, value, "a table of joint = angle [rad]")
+            for joint, angle in value.items():
+                check_number(f"{label}.{joint}", angle, -2 * math.pi, 2 * math.pi, "rad")
+            object.__setattr__(self, label, dict(value))
         object.__setattr__(self, "lift_time_bounds_s", tuple(self.lift_time_bounds_s))
         object.__setattr__(self, "weight_bounds_N", tuple(self.weight_bounds_N))
         lo, hi = self.lift_time_bounds_s
@@ -167,8 +181,8 @@ class Posture:
 
 CHECK_TOLERANCES = {  # between-node tolerances of the node constraints, in each row's normalised unit
     "strength_upper": 1e-6, "strength_lower": 1e-6,  # torque / strength: 1e-6 relative
-    "normal_force": 1e-3, "friction": 1e-3,  # force / body weight
-    "cop_in_foot": 1e-3,  # (COP margin [m]) x (Fz / body weight): about 1 mm of COP
+    "normal_force": 1e-6, "friction": 1e-6,  # force / body weight
+    "cop_in_foot": 1e-6,  # (COP margin [m]) x (Fz / body weight): the COP stays inside the foot (1 µm)
     # [m]: the clearance rows keep the collision tolerance δ (1 cm by default) at the nodes; between nodes the box
     # may use up to 1 cm of it, so it never reaches the body's assumed surface (with the default δ)
     "box_clears_body": 1e-2, "box_above_floor": 1e-3, "box_clears_table": 1e-2,

@@ -24,7 +24,7 @@ import casadi as ca
 import numpy as np
 from scipy import sparse
 
-from liftpin.exceptions import UnknownNameError
+from liftpin.exceptions import InvalidFieldError, UnknownNameError
 from liftpin.model import LoadedModel
 from liftpin.problem import constraints2d
 from liftpin.problem.blocks import Block, disable, stack
@@ -257,6 +257,18 @@ class LiftProblem2D:
             for i in range(lay.n_ctrl):
                 lbx[lay.p_index(i, j)], ubx[lay.p_index(i, j)] = joints[name].lower, joints[name].upper
         mo = task.motion
+        independent = self.model2d.coords.independent
+        for label, posture, row in (("start_posture_rad", mo.start_posture_rad, 0),
+                                    ("end_posture_rad", mo.end_posture_rad, lay.n_ctrl - 1)):
+            for name, angle in posture.items():
+                if name not in independent:
+                    raise UnknownNameError(f"joint in motion.{label}", name, independent)
+                lo, hi = joints[name].lower, joints[name].upper
+                if not lo <= angle <= hi:
+                    raise InvalidFieldError(f"motion.{label}.{name}", angle, f"within the joint range [{lo:.4g}, "
+                                            f"{hi:.4g}] rad")
+                k = lay.p_index(row, independent.index(name))
+                lbx[k] = ubx[k] = angle
         if task.objective.kind == "min_effort":
             lbx[lay.w_index] = ubx[lay.w_index] = mo.box_weight_N / WEIGHT_SCALE_N
         else:

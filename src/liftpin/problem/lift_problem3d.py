@@ -13,6 +13,7 @@ import casadi as ca
 import numpy as np
 from scipy import sparse
 
+from liftpin.exceptions import LiftpinError
 from liftpin.model import LoadedModel
 from liftpin.problem import constraints3d
 from liftpin.problem.blocks import Block, stack
@@ -34,6 +35,9 @@ class LiftProblem3D:
 
     def __init__(self, task: LiftTask, subject: Subject, loaded: LoadedModel) -> None:
         self.task, self.subject, self.loaded = task, subject, loaded
+        if task.motion.start_posture_rad or task.motion.end_posture_rad:
+            raise LiftpinError("motion.start_posture_rad / end_posture_rad are 2D options; the 3D problem does not "
+                               "support fixed postures yet")
         self.m3 = Lift3D(task, subject, loaded)
         sv = task.solver
         self.n_ctrl, self.n = sv.n_control_points, self.m3.n
