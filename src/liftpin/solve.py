@@ -31,6 +31,9 @@ from liftpin.subject import Subject, load_subject
 from liftpin.task import LiftTask
 
 TIE_BREAK = 1e-3
+# a constraint row is reported active when it is within ACTIVE_TOL of a bound (rows are normalised: 1e-4 relative
+# strength, 0.1 mm) and its multiplier is non-zero (IPOPT stops with slacks of about mu / multiplier)
+ACTIVE_TOL = 1e-4
 GUESSES = {  # seeds of the posture prediction [rad] by joint; each is tried, the best feasible posture kept
     "low": [
         {"spine_flexion": 0.6, "shoulder_flexion": 0.5, "elbow_flexion": 0.1, "hip_flexion": 1.2,
@@ -246,7 +249,8 @@ def predict(task: LiftTask, subject: Subject | None = None, progress: bool | Non
         max_v = float(np.max(np.maximum(built.lbg - g, 0) + np.maximum(g - built.ubg, 0), initial=0.0))
     check.update({"constraint_only_nodes": len(prob.extra_s), "refinements": refiner.rounds,
                   "rebuild_s": refiner.build_s})
-    active = [names[i] for i in range(len(g)) if abs(final.lam_g[i]) > 1e-6]
+    at_bound = np.minimum(np.abs(g - built.lbg), np.abs(g - built.ubg)) <= ACTIVE_TOL
+    active = [names[i] for i in range(len(g)) if at_bound[i] and abs(final.lam_g[i]) > 1e-6]
     traj = dense_trajectories(prob, final.x, dense_points)
     node_traj = dense_trajectories(prob, final.x, task.solver.n_nodes)
     model = prob.loaded.model
