@@ -25,7 +25,6 @@ from liftpin.exceptions import LiftpinError
 from liftpin.model import load_model
 from liftpin.problem.box_load import grip_target
 from liftpin.problem.lift_problem import WEIGHT_SCALE_N, LiftProblem2D
-from liftpin.problem.splines import basis
 from liftpin.solution import Solution, SolverRun, Violation, violations
 from liftpin.subject import Subject, load_subject
 from liftpin.task import LiftTask
@@ -288,15 +287,10 @@ def check_grid(prob: LiftProblem2D, x: np.ndarray) -> dict[str, object]:
 
 def dense_trajectories(prob: LiftProblem2D, x: np.ndarray, n_points: int) -> dict[str, np.ndarray]:
     """Every report quantity at ``n_points`` equally spaced times (arrays with time along axis 0)."""
-    lay = prob.layout
-    ctrl = lay.control_points(x)
-    duration, weight = float(x[lay.t_index]), WEIGHT_SCALE_N * float(x[lay.w_index])
-    b = basis(lay.n_ctrl, np.linspace(0, 1, n_points))
-    zs = np.hstack([b.values @ ctrl, b.d1 @ ctrl, b.d2 @ ctrl])
-    zs = np.hstack([zs, np.full((n_points, 1), weight), np.full((n_points, 1), duration), np.ones((n_points, 1))])
+    s = np.linspace(0, 1, n_points)
     fn = prob.report_function().map(n_points)
-    outs = fn(zs.T)
-    traj = {"time": b.s * duration}
+    outs = fn(prob.node_inputs(x, s))
+    traj = {"time": s * float(x[prob.layout.t_index])}
     for name, value in zip(fn.name_out(), outs, strict=True):
         arr = np.array(value)
         if arr.shape[1] == n_points:

@@ -67,12 +67,13 @@ def predict_3d(task: LiftTask, subject: Subject | None = None, progress: bool | 
     progress = task.solver.progress if progress is None else progress
     t0 = time.perf_counter()
     prob = LiftProblem3D(task, subject, load_model(task.study.model, subject))
-    built, names = prob.build()
+    built, _ = prob.build()
     build_s = time.perf_counter() - t0
     lbx, ubx = prob.bounds()
     x0 = initial_guess_3d(prob, task, subject, progress)
     runs, _, built = solve_sequence(built, x0, lbx, ubx, task,
-                             lambda x: WEIGHT_SCALE_N * (x[prob.i_wr] + x[prob.i_wl]), progress)
+                                    lambda x: WEIGHT_SCALE_N * (x[prob.i_wr] + x[prob.i_wl]), progress)
+    names = built.names
     final = runs[-1]
     g = np.array(built.functions["g"](final.x, [1.0, 0.0])).ravel()
     viol = violations(g, built.lbg, built.ubg, names)

@@ -213,8 +213,7 @@ def osim_xml(model: pin.Model, skeleton: Skeleton, name: str, gravity: float = 9
             f"</socket_parent><translation>{_v(j.offset_in_parent)}</translation><orientation>0 0 0</orientation>"
             f'</PhysicalOffsetFrame><PhysicalOffsetFrame name="{j.child_body}_offset"><socket_parent>'
             f"/bodyset/{j.child_body}</socket_parent><translation>{_v(j.offset_in_child)}</translation>"
-            "<orientation>0 0 0"
-            "</orientation></PhysicalOffsetFrame></frames>"
+            "<orientation>0 0 0</orientation></PhysicalOffsetFrame></frames>"
         )
         sockets = (f"<socket_parent_frame>{j.parent_body}_offset</socket_parent_frame>"
                    f"<socket_child_frame>{j.child_body}_offset</socket_child_frame>")

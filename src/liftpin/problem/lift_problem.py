@@ -31,7 +31,7 @@ from liftpin.problem.blocks import Block, disable, stack
 from liftpin.problem.box_load import grip_target
 from liftpin.problem.nlp import BuiltNLP, GlobalTerms, NodeTerms, build_named
 from liftpin.problem.node2d import Sagittal2D
-from liftpin.problem.splines import SplineBasis, basis, node_entries
+from liftpin.problem.splines import SplineBasis, basis, node_entries, trapezoid_weights
 from liftpin.subject import Subject
 from liftpin.task import CHECK_TOLERANCES, LiftTask
 
@@ -107,7 +107,7 @@ class LiftProblem2D:
         self.extra_s = extra
         self.spline: SplineBasis = basis(self.layout.n_ctrl, s_all)
         self.weights = np.zeros(len(s_all))
-        self.weights[np.searchsorted(s_all, self.objective_s)] = _trapezoid(self.objective_s)
+        self.weights[np.searchsorted(s_all, self.objective_s)] = trapezoid_weights(self.objective_s)
         self.node_lbg, self.node_ubg = self.bounds_at(s_all)
         on_objective = set(np.searchsorted(s_all, self.objective_s).tolist())
         k_obj = iter(range(len(self.objective_s)))
@@ -314,11 +314,3 @@ class LiftProblem2D:
             self._report = ca.Function("report", [z], list(outs.values()), ["z"], list(outs))
         return self._report
 
-
-def _trapezoid(s: np.ndarray) -> np.ndarray:
-    """Trapezoid quadrature weights of the nodes ``s`` (sum = s[-1] - s[0])."""
-    w = np.zeros_like(s)
-    ds = np.diff(s)
-    w[:-1] += ds / 2
-    w[1:] += ds / 2
-    return w

@@ -20,7 +20,7 @@ from liftpin.problem.blocks import Block, stack
 from liftpin.problem.box_load import centre_above_grip
 from liftpin.problem.nlp import BuiltNLP, GlobalTerms, NodeTerms, build_named
 from liftpin.problem.node3d import Lift3D
-from liftpin.problem.splines import basis, node_entries
+from liftpin.problem.splines import basis, node_entries, trapezoid_weights
 from liftpin.subject import Subject
 from liftpin.task import LiftTask
 
@@ -84,13 +84,6 @@ class LiftProblem3D:
         e = sparse.csc_matrix((np.ones(len(e_rows)), (e_rows, np.zeros(len(e_rows), int))),
                               shape=(self.n_nodes * nz, 2))
         return a, np.zeros(self.n_nodes * nz), e
-
-    def trapezoid_weights(self) -> np.ndarray:
-        s = self.spline.s
-        w = np.zeros_like(s)
-        w[:-1] += np.diff(s) / 2
-        w[1:] += np.diff(s) / 2
-        return w
 
     def global_terms(self, x: ca.SX, p: ca.SX):
         m, task = self.m3, self.task
@@ -172,6 +165,6 @@ class LiftProblem3D:
         p = ca.SX.sym("p", 2)
         glob, glob_names = self.global_terms(x, p)
         a, b, e = self.node_maps()
-        nodes = NodeTerms(self.node_function, a, b, e, self.trapezoid_weights(), self.node_lbg, self.node_ubg)
+        nodes = NodeTerms(self.node_function, a, b, e, trapezoid_weights(self.spline.s), self.node_lbg, self.node_ubg)
         return build_named(x, p, nodes, self.node_names, glob, glob_names, self.task.solver, "full40_node", 5.0,
                            ipopt_options)
