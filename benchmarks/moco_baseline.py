@@ -87,6 +87,24 @@ def _common_times(duration: float) -> np.ndarray:
     return np.linspace(0.0, duration, int(round(duration / COMMON_GRID_S)) + 1)
 
 
+def _spline_motion(sol, n_ctrl: int, n: int, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """q, dq/dt, d²q/dt² [time x joint] of a liftpin solution's B-splines at times ``t`` [s]."""
+    duration = sol.lift_time_s
+    ctrl = sol.final.x[: n_ctrl * n].reshape(n, n_ctrl).T
+    b = basis(n_ctrl, t / duration)
+    return b.values @ ctrl, b.d1 @ ctrl / duration, b.d2 @ ctrl / duration**2
+
+
+def _hermite_motion(tm: np.ndarray, qm: np.ndarray, um: np.ndarray, am: np.ndarray,
+                    t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A motion known at the points ``tm`` (values, speeds, accelerations [point x joint]) at times ``t``: cubic
+    Hermite splines of the values with their speeds and of the speeds with their accelerations."""
+    cols = range(qm.shape[1])
+    q = np.column_stack([CubicHermiteSpline(tm, qm[:, j], um[:, j])(t) for j in cols])
+    speeds = [CubicHermiteSpline(tm, um[:, j], am[:, j]) for j in cols]
+    return q, np.column_stack([f(t) for f in speeds]), np.column_stack([f.derivative()(t) for f in speeds])
+
+
 def liftpin_run(task, subject, prob: LiftProblem2D, n_ctrl: int, n_nodes: int) -> dict:
     grid = dataclasses.replace(task, solver=dataclasses.replace(task.solver, n_control_points=n_ctrl,
                                                                 n_nodes=n_nodes))
@@ -100,9 +118,7 @@ def liftpin_run(task, subject, prob: LiftProblem2D, n_ctrl: int, n_nodes: int) -
         raise SystemExit(f"liftpin ({n_ctrl} control points) did not converge:\n" + sol.summary())
     duration = sol.lift_time_s
     t = _common_times(duration)
-    b = basis(n_ctrl, t / duration)
-    ctrl = sol.final.x[: n_ctrl * prob.model2d.n].reshape(prob.model2d.n, n_ctrl).T
-    q, v, a = b.values @ ctrl, b.d1 @ ctrl / duration, b.d2 @ ctrl / duration**2
+    q, v, a = _spline_motion(sol, n_ctrl, prob.model2d.n, t)
     built, _ = LiftProblem2D(grid, subject, prob.loaded).build()
     return {"tool": "liftpin", "mesh": f"{n_ctrl} ctrl pts / {n_nodes} nodes", "nx": built.nx, "ng": built.ng,
             "iterations": sol.iterations, "wall_s": wall, "objective": sol.objective, "status": sol.final.status,
@@ -143,9 +159,7 @@ def moco_run(task, prob: LiftProblem2D, paths: dict, sol, intervals: int, weld: 
     controls = np.column_stack([moco["controls"][c] for c in cols])
     # common metric: Moco's states as cubic Hermite splines (values with speeds, speeds with accelerations)
     t = _common_times(duration)
-    q = np.column_stack([CubicHermiteSpline(t_m, qm[:, j], um[:, j])(t) for j in range(len(cols))])
-    v = np.column_stack([CubicHermiteSpline(t_m, um[:, j], am[:, j])(t) for j in range(len(cols))])
-    a = np.column_stack([CubicHermiteSpline(t_m, um[:, j], am[:, j]).derivative()(t) for j in range(len(cols))])
+    q, v, a = _hermite_motion(t_m, qm, um, am, t)
     # how far Moco's speeds are from the time derivative of its values (a cubic spline through the values)
     dq = np.column_stack([CubicSpline(t_m, qm[:, j]).derivative()(t_m) for j in range(len(cols))])
     return {"tool": "Moco", "mesh": f"{intervals} HS intervals", "nx": nx, "ng": ng,
@@ -160,16 +174,11 @@ def moco_run(task, prob: LiftProblem2D, paths: dict, sol, intervals: int, weld: 
 def _rebuilt_effort(prob: LiftProblem2D, sol, n_points: int) -> float:
     """The common effort of a liftpin solution known only at ``n_points`` times (values, speeds, accelerations),
     rebuilt with the cubic Hermite splines used for Moco's solutions: checks the reconstruction itself."""
-    duration, n_ctrl, n = sol.lift_time_s, prob.layout.n_ctrl, prob.model2d.n
-    ctrl = sol.final.x[: n_ctrl * n].reshape(n, n_ctrl).T
+    duration = sol.lift_time_s
     tm = np.linspace(0.0, duration, n_points)
-    b = basis(n_ctrl, tm / duration)
-    qm, um, am = b.values @ ctrl, b.d1 @ ctrl / duration, b.d2 @ ctrl / duration**2
+    qm, um, am = _spline_motion(sol, prob.layout.n_ctrl, prob.model2d.n, tm)
     t = _common_times(duration)
-    q = np.column_stack([CubicHermiteSpline(tm, qm[:, j], um[:, j])(t) for j in range(n)])
-    v = np.column_stack([CubicHermiteSpline(tm, um[:, j], am[:, j])(t) for j in range(n)])
-    a = np.column_stack([CubicHermiteSpline(tm, um[:, j], am[:, j]).derivative()(t) for j in range(n)])
-    return effort_of_motion(prob, duration, t, q, v, a)
+    return effort_of_motion(prob, duration, t, *_hermite_motion(tm, qm, um, am, t))
 
 
 def main() -> None:
@@ -192,11 +201,11 @@ def main() -> None:
     if not first.success:
         raise SystemExit("liftpin did not converge:\n" + first.summary())
     cols = list(first.joint_names)
-    independent = LiftProblem2D(task, subject, load_model("sagittal10", subject)).model2d.coords.independent
+    prob = LiftProblem2D(task, subject, load_model("sagittal10", subject))  # model, inverse dynamics, effort
+    independent = prob.model2d.coords.independent
     ends = {f"{label}_posture_rad": {c: float(first.trajectories["q"][k, cols.index(c)]) for c in independent}
             for label, k in (("start", 0), ("end", -1))}
     task = dataclasses.replace(task, motion=dataclasses.replace(task.motion, **ends))
-    prob = LiftProblem2D(task, subject, load_model("sagittal10", subject))
     runs = [liftpin_run(task, subject, prob, n_ctrl, n_nodes) for n_ctrl, n_nodes in GRIDS]
     base = runs[0]["solution"]
     print(f"reconstruction check: liftpin's base motion sampled at 31 points and rebuilt like Moco's gives a common "
