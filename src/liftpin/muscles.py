@@ -48,6 +48,8 @@ def _plot(time: np.ndarray, labels: list[str], data: np.ndarray, path: Path, stu
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    from liftpin.plots import save_figure
+
     right = [lbl for lbl in labels if lbl.endswith("_r") and "reserve" not in lbl and "ground" not in lbl]
     fig, ax = plt.subplots(figsize=(9, 5))
     for lbl in right:
@@ -57,7 +59,4 @@ def _plot(time: np.ndarray, labels: list[str], data: np.ndarray, path: Path, stu
     ax.set_title(f"{study}: static optimization on {target}")
     ax.legend(fontsize=8, ncol=3)
     ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path)

@@ -15,6 +15,14 @@ import pinocchio as pin  # noqa: E402
 from liftpin.model import load_model  # noqa: E402
 from liftpin.solution import Solution  # noqa: E402
 from liftpin.subject import Subject  # noqa: E402
+
+
+def save_figure(fig, path: Path, dpi: int = 110) -> Path:
+    """Lay out ``fig``, write it to ``path`` (PNG at ``dpi``), close it and return ``path``."""
+    fig.tight_layout()
+    fig.savefig(path, dpi=dpi)
+    plt.close(fig)
+    return path
 from liftpin.task import LiftTask  # noqa: E402
 
 CHAIN_2D = [["toe", "mtp_extension", "ankle_dorsiflexion", "knee_flexion", "hip_flexion", "l5s1",
@@ -55,10 +63,7 @@ def snapshots(sol: Solution, task: LiftTask, subject: Subject, path: Path, n_fra
         ax.set_xlabel("x [m]")
     axes[0].set_ylabel("z [m]")
     fig.suptitle(f"{sol.model}: W = {sol.weight_N:.1f} N, T = {sol.lift_time_s:.2f} s")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path)
 
 
 def joint_angles(sol: Solution, path: Path) -> Path:
@@ -70,10 +75,7 @@ def joint_angles(sol: Solution, path: Path) -> Path:
     ax.set_ylabel("angle [deg]")
     ax.legend(fontsize=8, ncol=2)
     ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path)
 
 
 def torques(sol: Solution, path: Path) -> Path:
@@ -91,10 +93,7 @@ def torques(sol: Solution, path: Path) -> Path:
     axes.ravel()[0].legend(fontsize=8)
     fig.supxlabel("time [s]")
     fig.supylabel("torque [N·m]")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path)
 
 
 def grf_cop(sol: Solution, subject: Subject, path: Path) -> Path:
@@ -117,10 +116,7 @@ def grf_cop(sol: Solution, subject: Subject, path: Path) -> Path:
     a2.set_xlabel("time [s]")
     a2.legend(fontsize=8)
     a2.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path)
 
 
 def experiment_comparison(sol: Solution, task: LiftTask, path: Path) -> Path | None:
@@ -143,10 +139,7 @@ def experiment_comparison(sol: Solution, task: LiftTask, path: Path) -> Path | N
         ax.grid(alpha=0.3)
     axes[0, 0].set_ylabel("angle [deg]")
     axes[0, 0].legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path)
 
 
 def all_plots(sol: Solution, task: LiftTask, subject: Subject, out: Path) -> dict[str, Path]:

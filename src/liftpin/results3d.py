@@ -118,6 +118,8 @@ def plots_3d(table: pd.DataFrame, res: dict, task: LiftTask, out: Path) -> dict[
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    from liftpin.plots import save_figure
+
     t = table["time_s"] / table["time_s"].iloc[-1] * 100
     fig, axes = plt.subplots(1, 4, figsize=(15, 3.6))
     for ax, joint in zip(axes, ("ankle_dorsiflexion", "knee_flexion", "hip_flexion", "elbow_flexion"), strict=True):
@@ -128,9 +130,7 @@ def plots_3d(table: pd.DataFrame, res: dict, task: LiftTask, out: Path) -> dict[
         ax.grid(alpha=0.3)
     axes[0].set_ylabel("angle [deg]")
     axes[0].legend()
-    fig.tight_layout()
-    fig.savefig(out / "joint_angles_lr.png", dpi=110)
-    plt.close(fig)
+    save_figure(fig, out / "joint_angles_lr.png")
     fig, ax = plt.subplots(figsize=(7, 4))
     ax.plot(t, table["grf_l_z_N"], "o-", ms=3, label="left foot")
     ax.plot(t, table["grf_r_z_N"], "s--", ms=3, label="right foot")
@@ -138,9 +138,7 @@ def plots_3d(table: pd.DataFrame, res: dict, task: LiftTask, out: Path) -> dict[
     ax.set_ylabel("vertical ground reaction [N]")
     ax.grid(alpha=0.3)
     ax.legend()
-    fig.tight_layout()
-    fig.savefig(out / "grf_lr.png", dpi=110)
-    plt.close(fig)
+    save_figure(fig, out / "grf_lr.png")
     paths = {"joint_angles_lr": out / "joint_angles_lr.png", "grf_lr": out / "grf_lr.png"}
     paths["snapshots"] = _snapshots_3d(table, res, task, out / "snapshots.png")
     return paths
@@ -153,6 +151,8 @@ CHAINS_3D = [["toe_{s}", "mtp_extension_{s}", "ankle_dorsiflexion_{s}", "knee_fl
 def _snapshots_3d(table: pd.DataFrame, res: dict, task: LiftTask, path: Path) -> Path:
     import matplotlib.pyplot as plt
     import pinocchio as pin
+
+    from liftpin.plots import save_figure
 
     model = res["problem"].loaded.model
     data = model.createData()
@@ -189,7 +189,4 @@ def _snapshots_3d(table: pd.DataFrame, res: dict, task: LiftTask, path: Path) ->
         ax.view_init(elev=12, azim=-60)
         ax.set_title(f"t = {table['time_s'].iloc[k]:.2f} s", fontsize=9)
         ax.tick_params(labelsize=6)
-    fig.tight_layout()
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path, dpi=100)
