@@ -35,6 +35,7 @@ run: $(STAMP)
 	@if [ -f $(POSE2SIM) ]; then $(BIN)/liftpin muscles export/subject8_3d --target pose2sim --model $(POSE2SIM); \
 	else echo "skipping Pose2Sim muscle forces: $(POSE2SIM) not found"; fi
 	$(BIN)/python benchmarks/readme_results.py
+	$(BIN)/python benchmarks/independent_checks.py
 
 # The default test suite (slow tests deselected; see pyproject markers), then the linter.
 test: $(STAMP)

@@ -25,9 +25,9 @@ from pathlib import Path
 import pandas as pd
 
 from liftpin.sweep import load_population, run_sweep
+from readme_blocks import read_block, write_block
 
 REPO = Path(__file__).resolve().parents[1]
-START, END = "<!-- sweep:start -->", "<!-- sweep:end -->"
 HEADER = ("| date (UTC) | commit | population | samples | workers | compile cache | converged | wall [s] | "
           "predictions/min | median sample [s] | median build [s] | median solve [s] |")
 RULE = "|---|---|---|---|---|---|---|---|---|---|---|---|"
@@ -93,11 +93,7 @@ def _row(m: dict) -> str:
 
 
 def update_readme(m: dict, readme: Path = REPO / "README.md") -> None:
-    text = readme.read_text(encoding="utf-8")
-    if START not in text or END not in text:
-        raise SystemExit(f"README.md has no {START} ... {END} markers")
-    head, rest = text.split(START, 1)
-    body, tail = rest.split(END, 1)
+    body = read_block("sweep", readme)
     old = [line for line in body.splitlines() if line.startswith("| ") and not line.startswith("| date")]
     def same(row: str) -> bool:
         cols = [c.strip() for c in row.strip().strip("|").split("|")]
@@ -107,7 +103,7 @@ def update_readme(m: dict, readme: Path = REPO / "README.md") -> None:
     rows = [r for r in old if not same(r)]
     rows.append(_row(m))
     table = "\n".join([HEADER, RULE, *rows])
-    readme.write_text(f"{head}{START}\n{table}\n{END}{tail}", encoding="utf-8")
+    write_block("sweep", table, readme)
 
 
 def main() -> None:

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 REPO = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(REPO / "benchmarks"))  # the script imports its sibling readme_blocks
 _SPEC = importlib.util.spec_from_file_location("independent_checks", REPO / "benchmarks" / "independent_checks.py")
 ic = importlib.util.module_from_spec(_SPEC)
 sys.modules["independent_checks"] = ic

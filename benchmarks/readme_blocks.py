@@ -1,0 +1,33 @@
+"""The generated blocks of README.md: text between ``<!-- NAME:start -->`` and ``<!-- NAME:end -->`` that a script
+in ``benchmarks/`` rewrites (results, cmc, checks, sensitivity, calibration, sweep). One reader and one writer, so
+every script refuses missing markers the same way and never touches the text around its block."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+README = Path(__file__).resolve().parents[1] / "README.md"
+
+
+def markers(name: str) -> tuple[str, str]:
+    """The start and end markers of block ``name``."""
+    return f"<!-- {name}:start -->", f"<!-- {name}:end -->"
+
+
+def read_block(name: str, readme: Path = README) -> str:
+    """The current body of block ``name`` (between its markers); SystemExit naming the block when absent."""
+    text = readme.read_text(encoding="utf-8")
+    start, end = markers(name)
+    if text.count(start) != 1 or text.count(end) != 1 or text.index(start) > text.index(end):
+        raise SystemExit(f"{readme}: needs the markers {start} ... {end} exactly once; README.md left unchanged")
+    return text.split(start, 1)[1].split(end, 1)[0]
+
+
+def write_block(name: str, body: str, readme: Path = README) -> None:
+    """Replace the body of block ``name`` by ``body`` (markers kept, one newline around it)."""
+    read_block(name, readme)  # refuses a missing or doubled block before anything is written
+    text = readme.read_text(encoding="utf-8")
+    start, end = markers(name)
+    head, rest = text.split(start, 1)
+    _, tail = rest.split(end, 1)
+    readme.write_text(f"{head}{start}\n{body.strip(chr(10))}\n{end}{tail}", encoding="utf-8")
