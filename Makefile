@@ -1,5 +1,6 @@
 # The two commands of the README. Both create .venv (if missing) and install liftpin with its test and OpenSim
 # extras; the install is redone when pyproject.toml changes.
+SHELL := /bin/bash
 PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
@@ -42,10 +43,14 @@ test: $(STAMP)
 	$(BIN)/python -m pytest -m "not slow" -q
 	$(BIN)/ruff check src tests benchmarks
 
+# Speed: the symbolic dynamics, liftpin against Moco (when OpenSim is installed), then the verified reference
+# predictions against issue 13's targets (the README's speed block); outputs kept in benchmarks/results/.
 bench: $(STAMP)
-	$(BIN)/python benchmarks/dynamics.py
-	$(BIN)/python benchmarks/predict.py
-	$(BIN)/python benchmarks/profile.py
+	set -o pipefail; $(BIN)/python benchmarks/dynamics.py | tee benchmarks/results/dynamics.txt
+	set -o pipefail; if $(BIN)/python -c "from liftpin import opensim_tools as o; raise SystemExit(not o.available())"; \
+	then $(BIN)/python benchmarks/moco_baseline.py | tee benchmarks/results/moco_baseline.txt; \
+	else echo "skipping the Moco baseline: OpenSim is not installed"; fi
+	set -o pipefail; $(BIN)/python benchmarks/profile.py --readme | tee benchmarks/results/profile.txt
 
 clean:
 	rm -rf $(VENV) .pytest_cache .ruff_cache

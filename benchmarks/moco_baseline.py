@@ -245,7 +245,7 @@ def main() -> None:
                   f"{r['wall_s'] / best['wall_s']:.1f}x faster")
         else:
             print("  no liftpin run reaches its common effort")
-    figure = OUT / "moco_vs_liftpin.png"
+    figure = REPO / "benchmarks" / "results" / "moco_vs_liftpin.png"  # the README shows it
     _plot(runs, figure)
     print(f"figure: {figure}")
     print("Remaining differences: liftpin bounds the spline control points by the joint ranges (the trajectory "

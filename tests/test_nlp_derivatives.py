@@ -30,18 +30,23 @@ def _point(prob: LiftProblem, rng) -> np.ndarray:
     return lo + (hi - lo) * rng.uniform(0.3, 0.7, len(lbx))
 
 
-def _reference(prob: LiftProblem):
-    """f, g of the whole problem as one SX graph, and CasADi's own gradient, Jacobian and Lagrangian Hessian."""
+def _reference(prob: LiftProblem, names: list[str]):
+    """f, g of the whole problem as one SX graph, and CasADi's own gradient, Jacobian and Lagrangian Hessian; the
+    node rows in the order the built problem names them (``<node label>:<row name>``)."""
     lay = prob.layout
     x, p = ca.SX.sym("x", lay.nx), ca.SX.sym("p", 2)
     a, b, e = prob.node_maps()
     z_all = ca.mtimes(ca.DM(a.toarray()), x) + ca.DM(b) + ca.mtimes(ca.DM(e.toarray()), p)
     nz = prob.flavour.nz
-    gs, f = [], 0
-    for k in range(len(prob.weights)):
-        g_k, o_k = prob.node_function(z_all[k * nz:(k + 1) * nz])
-        gs.append(g_k)
-        f += prob.weights[k] * o_k
+    node_of = {label: k for k, label in enumerate(prob.node_labels)}
+    row_of = {name: r for r, name in enumerate(prob.node_names)}
+    outs = [prob.node_function(z_all[k * nz:(k + 1) * nz]) for k in range(len(prob.weights))]
+    f = sum(prob.weights[k] * o_k for k, (_, o_k) in enumerate(outs))
+    gs = []
+    for name in names:
+        label, _, row = name.partition(":")
+        if label in node_of:
+            gs.append(outs[node_of[label]][0][row_of[row]])
     glob, _ = prob.global_terms(x, p)
     f = f + glob.f
     g = ca.vertcat(*gs, glob.g)
@@ -52,9 +57,13 @@ def _reference(prob: LiftProblem):
 
 @pytest.mark.parametrize("model", ["sagittal5", "sagittal10", "full40"])
 def test_assembled_derivatives_equal_casadi_own(model: str, rng) -> None:
+    """Also with constraint-only nodes that hold some blocks only (each constraint on its own grid)."""
     prob = _problem(model)
-    built, _ = prob.build()
-    ref = _reference(prob)
+    blocks = sorted({b.name for b in prob.blocks})
+    prob.set_constraint_times({0.23: {blocks[0]}, 0.61: set(blocks[1:3])})
+    assert prob.row_mask()[:, np.searchsorted(prob.node_s, 0.23)].sum() < len(prob.node_names)
+    built, names = prob.build()
+    ref = _reference(prob, names)
     for _ in range(2):
         x = _point(prob, rng)
         p = rng.uniform(0.1, 2.0, 2)
@@ -98,10 +107,15 @@ def test_every_block_jacobian_matches_central_differences(rng) -> None:
 
 
 def test_compiled_node_functions_equal_interpreted(rng) -> None:
-    """solver.compile = true (C code, gcc -O1) gives the same gradient, Jacobian and Hessian."""
+    """solver.compile = true (C code, gcc -O1) gives the same gradient, Jacobian and Hessian, also with
+    constraint-only nodes (compiled: the node function cut to the held rows; interpreted: each block's own)."""
     plain, compiled = _problem("sagittal5"), _problem("sagittal5", compile=True)
-    b_plain, _ = plain.build()
-    b_comp, _ = compiled.build()
+    blocks = sorted({b.name for b in plain.blocks})
+    for prob in (plain, compiled):
+        prob.set_constraint_times({0.23: {blocks[0]}, 0.61: set(blocks[1:3]), 0.8: {blocks[-1]}})
+    b_plain, names_plain = plain.build()
+    b_comp, names_comp = compiled.build()
+    assert names_plain == names_comp
     x = _point(plain, rng)
     p = np.array([0.7, 1.3])
     lam = rng.normal(size=b_plain.ng)

@@ -263,7 +263,7 @@ class Refiner:
             if not new:
                 break
             t0 = time.perf_counter()
-            self.prob.set_constraint_times(list(self.prob.extra_s) + new)
+            self.prob.add_constraint_times(new)
             built, _ = self.prob.build(WARM_START)
             self.build_s += time.perf_counter() - t0
             self.rounds += 1
@@ -307,7 +307,7 @@ def solve_sequence(built, x0: np.ndarray, lbx: np.ndarray, ubx: np.ndarray, prob
         step("min effort", x0, [1.0, 0.0])
         return runs, {}, built, None
     run_a = step("A: min effort", x0, [1.0, 0.0])
-    grid_a, built_a = list(prob.extra_s), built
+    grid_a, built_a = dict(prob.extra), built
     run_b = step("B: max weight", run_a.x, [TIE_BREAK, 1.0])
     if not run_b.converged:
         # A's optimum carries no box (W at its lower bound), a poor start for the heaviest box. Repeat B once
@@ -420,7 +420,9 @@ def _solution(prob: LiftProblem, built, runs: list[SolverRun], norm: dict, failu
     check["beyond_tolerance"] = [v.name for v in between]
     max_v = float(np.max(np.maximum(built.lbg - g, 0) + np.maximum(g - built.ubg, 0), initial=0.0))
     max_v = max([max_v] + [v.amount for v in viol])
-    check.update({"constraint_only_nodes": len(prob.extra_s) + len(prob.pinned_s), "refinements": rounds})
+    check.update({"constraint_only_nodes": len(prob.extra_s) + len(prob.pinned_s), "refinements": rounds,
+                  "constraint_only_nodes_by_block": {b: sum(b in held for held in prob.extra.values())
+                                           for b in sorted(set().union(*prob.extra.values()))}})
     active = active_rows(prob, built, g, final)
     return _solution_of(prob, final.x.copy(), objective=final.objective, runs=runs, build_s=build_s,
                         max_violation=max_v, violated=viol, normalization=norm, active=active, check_grid=check,
@@ -452,8 +454,10 @@ def solution_from_vector(task: LiftTask, subject: Subject, x: np.ndarray) -> Sol
                            f"{prob.layout.nx}")
     g = prob.node_values(x, prob.node_s)
     lbg, ubg = prob.node_lbg, prob.node_ubg
-    labels = [f"{lab}:{nm}" for lab in prob.node_labels for nm in prob.node_names]
-    viol = violations(g.ravel(order="F"), lbg.ravel(order="F"), ubg.ravel(order="F"), labels, 1e-4)
+    labels = np.array([f"{lab}:{nm}" for lab in prob.node_labels for nm in prob.node_names])
+    kept = prob.row_mask().ravel(order="F")  # the rows the solve held (each block on its own grid)
+    viol = violations(g.ravel(order="F")[kept], lbg.ravel(order="F")[kept], ubg.ravel(order="F")[kept],
+                      list(labels[kept]), 1e-4)
     check = check_grid(prob, x)
     between = check.pop("violated") if task.solver.refine else []
     check.pop("violated", None)
@@ -471,13 +475,12 @@ def active_rows(prob: LiftProblem, built, g: np.ndarray, final: SolverRun) -> li
     at_bound = np.minimum(np.abs(g - built.lbg), np.abs(g - built.ubg)) <= ACTIVE_TOL
     at_bound &= built.lbg < built.ubg
     duration = float(final.x[prob.layout.t_index])
-    n_node = len(prob.node_names)
     out = []
     for i in np.flatnonzero(at_bound & (np.abs(final.lam_g) > 1e-6)):
         name = names[i]
         row = name.split(":", 1)[-1]
         block, _, entry = row.partition("[")
-        k = i // n_node if i < n_node * len(prob.node_s) else None
+        k = int(built.node_of_row[i]) if built.node_of_row[i] >= 0 else None
         out.append({"name": name, "block": block, "entry": entry.rstrip("]") or None,
                     "time_s": None if k is None else float(prob.node_s[k] * duration)})
     return out

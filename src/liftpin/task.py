@@ -199,8 +199,9 @@ class Solver:
     exceeds its bound by more than its tolerance (each constraint block carries its own; ``check_tolerances``
     overrides them by block name; the names are checked by the problem) (rows are normalised:
     torque/strength, force/body weight, metres, radians), the time of that local peak is added as a
-    constraint-only node and the run is repeated from its solution, at most ``max_refinements`` times; a row
-    still beyond its tolerance at the end is a reported violation. Blocks left out of the table are measured on
+    constraint-only node holding that block's rows (each block on its own grid) and the run is repeated from
+    its solution, at most ``max_refinements`` times; a row still beyond its tolerance at the end is a reported
+    violation. Blocks left out of the table are measured on
     the grid and reported (``result.json`` ``check_grid``), not enforced between nodes. ``refine = false``
     enforces the constraints at the nodes only (as collocation tools do): the check grid is then reported, not
     held to its tolerances.

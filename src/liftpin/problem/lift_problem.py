@@ -13,8 +13,10 @@ Parameters ``p = (c_effort, c_weight)`` weight the objective terms, so the runs 
 share one build: ``J = c_effort·∫ effort dt - c_weight·log(W + LOG_OFFSET_N)``, ``W`` the total box weight.
 
 Node constraints (:mod:`liftpin.problem.constraints`, the modules the flavour lists) hold at every node of the
-grid: the objective nodes, the times some blocks ask for (``Block.times``) and the constraint-only nodes added by
-the between-node check (:meth:`LiftProblem.refinement_times`). Global constraints: static start and end
+grid: the objective nodes and the times some blocks ask for (``Block.times``) hold every block; the
+constraint-only nodes added by the between-node check (:meth:`LiftProblem.refinement_times`) hold only the blocks
+whose rows were exceeded there, each evaluated by its own cut of the node function (each constraint carries its
+own grid, :meth:`LiftProblem.row_mask`). Global constraints: static start and end
 (``P0 = P1 = P2`` for the joints, likewise at the end), the box at its start and end locations, the measured
 postures of an experiment, and the flavour's own (3D: kinematic symmetry, Eq. 12). Joint ranges bound the
 control points, which bounds the whole trajectory (convex hull).
@@ -22,6 +24,7 @@ control points, which bounds the whole trajectory (convex hull).
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 
 import casadi as ca
@@ -33,7 +36,7 @@ from liftpin.model import LoadedModel, load_model
 from liftpin.problem.blocks import Block, disable, stack
 from liftpin.problem.constraints import NODE_CONSTRAINTS
 from liftpin.problem.flavour import Flavour
-from liftpin.problem.nlp import BuiltNLP, GlobalTerms, NodeTerms, build_named
+from liftpin.problem.nlp import BuiltNLP, GlobalTerms, NodeGroup, NodeTerms, build_named
 from liftpin.problem.sagittal import Sagittal
 from liftpin.problem.spatial import Spatial
 from liftpin.problem.splines import SplineBasis, basis, node_entries, trapezoid_weights
@@ -117,6 +120,8 @@ class LiftProblem:
         fl.quantities(z, static=True)  # the report's static quantities need no other parameter
         fl.params.freeze()
         self.node_function = ca.Function("lift_node", [fl.node_input(z)], [g, objective], ["z"], ["g", "o"])
+        self._g_sx, self._z_in = g, fl.node_input(z)
+        self._block_functions: dict[str, ca.Function] = {}
         self.node_names = names
         node_blocks = {b.name for b in blocks}
         self.block_names = node_blocks | set(GLOBAL_BLOCKS) | {"experiment_posture"}
@@ -135,19 +140,22 @@ class LiftProblem:
         self.pinned_s = sorted({float(t) for b in blocks for t in b.times})
         self.quantities = nq
         self._report = None
-        self.set_constraint_times(())
+        self.set_constraint_times({})
 
     @property
     def name(self) -> str:
         return self.loaded.name
 
     # ----------------------------------------------------------------------------------------------------------
-    def set_constraint_times(self, extra_s) -> None:
-        """Evaluate the node constraints at the objective nodes, at the times the blocks ask for, and at the extra
-        normalised times ``extra_s`` (constraint-only nodes: objective weight 0)."""
-        extra = np.asarray(sorted(set(float(v) for v in extra_s)), dtype=float)
-        self.extra_s = extra
-        s_all = np.union1d(np.union1d(self.objective_s, extra), self.pinned_s)
+    def set_constraint_times(self, extra: Mapping[float, Iterable[str]] | Iterable[float]) -> None:
+        """Evaluate the node constraints at the objective nodes and at the times the blocks ask for (every row
+        there), and at the constraint-only nodes ``extra`` (objective weight 0): a mapping of normalised time to
+        the names of the blocks held at that time (each constraint carries its own grid), or bare times, which
+        hold every block."""
+        if not isinstance(extra, Mapping):
+            extra = {float(t): frozenset(self._row_block) for t in extra}
+        self.extra = {float(t): frozenset(b) for t, b in sorted(extra.items())}
+        s_all = np.union1d(np.union1d(self.objective_s, self.extra_s), self.pinned_s)
         self.spline: SplineBasis = basis(self.layout.n_ctrl, s_all)
         on_objective = np.searchsorted(s_all, self.objective_s)
         self.weights = np.zeros(len(s_all))
@@ -155,6 +163,48 @@ class LiftProblem:
         self.node_lbg, self.node_ubg = self.bounds_at(s_all)
         k_obj = {int(k): i for i, k in enumerate(on_objective)}
         self.node_labels = [f"node{k_obj[k]}" if k in k_obj else f"s={v:.5f}" for k, v in enumerate(s_all)]
+        every = set(self.objective_s.tolist()) | set(self.pinned_s)
+        # the blocks held at each node (None: all of them)
+        self.node_blocks: list[frozenset[str] | None] = [None if v in every else self.extra[float(v)]
+                                                         for v in s_all]
+
+    @property
+    def extra_s(self) -> np.ndarray:
+        """Normalised times of the constraint-only nodes."""
+        return np.array(sorted(self.extra), dtype=float)
+
+    def add_constraint_times(self, new: Mapping[float, Iterable[str]]) -> None:
+        """Hold the blocks of ``new`` (normalised time -> block names) at those times as well: a time within 1e-9
+        of an existing node adds the blocks to that node."""
+        merged = {t: set(b) for t, b in self.extra.items()}
+        for t, blocks in new.items():
+            near = [o for o in merged if abs(o - t) <= 1e-9]
+            merged.setdefault(near[0] if near else float(t), set()).update(blocks)
+        self.set_constraint_times(merged)
+
+    def block_rows(self, name: str) -> np.ndarray:
+        """Indices of block ``name``'s rows in the node function's output."""
+        return np.flatnonzero(np.array(self._row_block) == name)
+
+    def block_function(self, name: str) -> ca.Function:
+        """``z -> (rows of block name, 0)``: the node function cut to one block (the subexpressions it needs
+        only), evaluated at the constraint-only nodes that hold that block. Made once per problem."""
+        if name not in self._block_functions:
+            rows = self.block_rows(name)
+            if len(rows) == 0:
+                raise UnknownNameError(f"node constraint block of {self.name}", name, sorted(set(self._row_block)))
+            self._block_functions[name] = ca.Function(
+                f"lift_node_{name}", [self._z_in], [self._g_sx[rows.tolist()], ca.SX.zeros(1, 1)], ["z"], ["g", "o"])
+        return self._block_functions[name]
+
+    def row_mask(self) -> np.ndarray:
+        """[rows x nodes] bool: the node constraint rows given to IPOPT, those of the blocks held at each node.
+        Free rows (disabled: both bounds infinite) stay: removing them changes IPOPT's linear algebra enough to
+        move the 1998 case to another local optimum (objective 2.75 against 2.32), for no measurable gain."""
+        block = np.array(self._row_block)
+        held = np.column_stack([np.ones(len(block), bool) if b is None else np.isin(block, sorted(b))
+                                for b in self.node_blocks])
+        return held
 
     @property
     def node_s(self) -> np.ndarray:
@@ -242,39 +292,68 @@ class LiftProblem:
             out = np.maximum(lbg - g, g - ubg)
         return np.where(np.isnan(g), np.inf, out)
 
-    def refinement_times(self, x: np.ndarray) -> list[float]:
-        """Normalised times to add as constraint-only nodes: on the check grid, the local peaks of every row that
-        exceeds its bound by more than its check tolerance, each placed by a bounded search for the row's maximum
-        between the neighbouring samples. Empty when no row is violated beyond its tolerance."""
+    def refinement_times(self, x: np.ndarray) -> dict[float, set[str]]:
+        """Constraint-only nodes to add, as normalised time -> the blocks to hold there: on the check grid, the
+        local peaks of every row that exceeds its bound by more than its check tolerance, each placed by a
+        bounded search for the row's maximum between the neighbouring samples; the row's block is held at that
+        time (a time already on the grid where the block is not held adds it there). Empty when no row is
+        violated beyond its tolerance."""
         s = self.check_times()
         rows = np.flatnonzero(np.isfinite(self.row_check_tol))
         margin = self.margin(x, s)[rows]
         known = self.spline.s
-        out: list[float] = []
+        found: list[tuple[int, int]] = []  # (row, check sample of one of its peaks)
         for r, row in zip(rows, margin, strict=True):
             bad = row > self.row_check_tol[r]
             if not bad.any():
                 continue
             peaks = np.flatnonzero(bad & (row >= np.roll(row, 1)) & (row >= np.roll(row, -1)))
             peaks = np.union1d(peaks, [i for i in (0, len(s) - 1) if bad[i]])
-            for i in peaks:
-                t = self._peak_time(x, int(r), s, int(i))
-                if np.min(np.abs(known - t)) > 1e-9 and all(abs(t - o) > 1e-9 for o in out):
-                    out.append(t)
+            found += [(int(r), int(i)) for i in peaks]
+        out: dict[float, set[str]] = {}
+        for (r, _), t in zip(found, self._peak_times(x, found, s), strict=True):
+            block = self._row_block[r]
+            k = int(np.argmin(np.abs(known - t)))
+            if abs(known[k] - t) <= 1e-9:
+                if self.node_blocks[k] is None or block in self.node_blocks[k]:
+                    continue  # held there already
+                t = float(known[k])
+            near = [o for o in out if abs(o - t) <= 1e-9]
+            out.setdefault(near[0] if near else t, set()).add(block)
         return out
 
-    def _peak_time(self, x: np.ndarray, row: int, s: np.ndarray, i: int) -> float:
-        """The time of the largest margin of ``row`` between the check samples around ``s[i]`` (bounded Brent
-        search; the grid point itself at the ends of the lift)."""
-        if i == 0 or i == len(s) - 1:
-            return float(s[i])
-        from scipy.optimize import minimize_scalar
+    def _peak_times(self, x: np.ndarray, found: list[tuple[int, int]], s: np.ndarray,
+                    xtol: float = 1e-9) -> list[float]:
+        """For each (row, check sample ``i``) of ``found``, the time of the row's largest margin between the
+        samples around ``s[i]``: a golden-section search of all of them at once (one batched evaluation per
+        step), kept only where it beats the sample itself; the sample itself at the ends of the lift."""
+        if not found:
+            return []
+        rows = np.array([r for r, _ in found])
+        at = np.array([s[i] for _, i in found])
+        interior = np.array([0 < i < len(s) - 1 for _, i in found])
+        lo = np.array([s[max(i - 1, 0)] for _, i in found])
+        hi = np.array([s[min(i + 1, len(s) - 1)] for _, i in found])
+        cols = np.arange(len(found))
 
-        def negative(t: float) -> float:
-            return -float(self.margin(x, np.array([t]))[row, 0])
+        def value(t: np.ndarray) -> np.ndarray:
+            return self.margin(x, t)[rows, cols]
 
-        res = minimize_scalar(negative, bounds=(s[i - 1], s[i + 1]), method="bounded", options={"xatol": 1e-9})
-        return float(res.x) if -res.fun >= -negative(s[i]) else float(s[i])
+        ratio = (np.sqrt(5.0) - 1.0) / 2.0
+        c, d = hi - ratio * (hi - lo), lo + ratio * (hi - lo)
+        fc, fd = value(c), value(d)
+        while np.max(hi - lo) > xtol:
+            left = fc >= fd  # the maximum lies in [lo, d]
+            hi = np.where(left, d, hi)
+            lo = np.where(left, lo, c)
+            c_new, d_new = hi - ratio * (hi - lo), lo + ratio * (hi - lo)
+            f_new = value(np.where(left, c_new, d_new))
+            c, d = np.where(left, c_new, d), np.where(left, c, d_new)
+            fc, fd = np.where(left, f_new, fd), np.where(left, fc, f_new)
+        best = np.where(fc >= fd, c, d)
+        better = np.maximum(fc, fd) >= value(at)
+        return [float(b) if inside and ok else float(a) for a, b, inside, ok in zip(at, best, interior, better,
+                                                                                      strict=True)]
 
     # ----------------------------------------------------------------------------------------------------------
     def global_blocks(self, x: ca.SX) -> list[Block]:
@@ -371,8 +450,13 @@ class LiftProblem:
         p = ca.SX.sym("p", 2)
         glob, glob_names = self.global_terms(x, p)
         a, b, e = self.node_maps()
+        main = np.array([k for k, held in enumerate(self.node_blocks) if held is None], dtype=int)
+        groups = []
+        for name in sorted(set().union(*[held for held in self.node_blocks if held is not None])):
+            at = np.array([k for k, held in enumerate(self.node_blocks) if held is not None and name in held])
+            groups.append(NodeGroup(name, self.block_function(name), self.block_rows(name), at))
         nodes = NodeTerms(self.node_function, a, b, e, self.weights, self.node_lbg, self.node_ubg,
-                          n_var=self.flavour.nz_variables)
+                          n_var=self.flavour.nz_variables, groups=groups, main_nodes=main)
         return build_named(x, p, nodes, self.node_names, glob, glob_names, self.task.solver,
                            f"{self.name}_node", 2.0 if self.flavour.kind == "sagittal" else 5.0, ipopt_options,
                            node_labels=self.node_labels)

@@ -43,14 +43,10 @@ def basis(n_ctrl: int, s: np.ndarray) -> SplineBasis:
     """Basis matrices at normalised times ``s`` (exact zeros outside each basis function's support)."""
     t = knots(n_ctrl)
     s = np.clip(np.asarray(s, dtype=float), 0.0, 1.0)
+    spl = BSpline(t, np.eye(n_ctrl), DEGREE, extrapolate=False)  # column j: the basis function j
     mats = []
     for nu in range(3):
-        m = np.zeros((len(s), n_ctrl))
-        for j in range(n_ctrl):
-            coef = np.zeros(n_ctrl)
-            coef[j] = 1.0
-            spl = BSpline(t, coef, DEGREE, extrapolate=False)
-            m[:, j] = spl.derivative(nu)(s) if nu else spl(s)
+        m = np.array(spl.derivative(nu)(s) if nu else spl(s)).reshape(len(s), n_ctrl)
         m[np.abs(m) < 1e-13] = 0.0
         m = np.nan_to_num(m)
         mats.append(m)

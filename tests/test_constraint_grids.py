@@ -1,0 +1,56 @@
+"""Each constraint block carries its own grid: the objective nodes hold every block, a constraint-only node added
+by the between-node check holds only the blocks whose rows were exceeded there (issue 13, the cost of a 3D node
+is mostly its strength rows), and the prediction it gives still holds every row between the nodes."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from liftpin.problem.lift_problem import LiftProblem
+from liftpin.solve import predict, solution_from_vector
+from liftpin.subject import reference_subject
+from liftpin.task import task_from_dict
+from tests.tasks import small_2d_lift
+
+
+@pytest.fixture(scope="module")
+def problem() -> LiftProblem:
+    return LiftProblem(task_from_dict(small_2d_lift("grids")), reference_subject())
+
+
+def test_objective_nodes_hold_every_row_and_extra_nodes_their_blocks(problem) -> None:
+    problem.set_constraint_times({})
+    n_rows, n_obj = len(problem.node_names), len(problem.objective_s)
+    assert problem.row_mask().shape == (n_rows, n_obj) and problem.row_mask().all()
+    problem.add_constraint_times({0.3: {"box_clears_body"}})
+    problem.add_constraint_times({0.3 + 1e-12: {"strength_upper"}, 0.7: {"box_clears_table"}})
+    assert list(problem.extra) == [0.3, 0.7]  # a time within 1e-9 of a node joins it
+    mask, s = problem.row_mask(), problem.node_s
+    blocks = np.array([name.split("[")[0] for name in problem.node_names])
+    at = {float(v): mask[:, k] for k, v in enumerate(s)}
+    assert set(blocks[at[0.3]]) == {"box_clears_body", "strength_upper"}
+    assert set(blocks[at[0.7]]) == {"box_clears_table"}
+    assert all(at[float(v)].all() for v in problem.objective_s)
+    built, names = problem.build()
+    n_global = sum(not n.startswith(("node", "s=")) for n in names)
+    assert built.ng == len(names) and built.ng - n_global == mask.sum() < mask.size  # only the kept node rows
+    assert sum(n.startswith("s=0.30000:") for n in names) == at[0.3].sum()
+    assert all(n.split(":", 1)[1].split("[")[0] == "box_clears_table" for n in names if n.startswith("s=0.70000:"))
+    problem.set_constraint_times({})
+
+
+def test_prediction_on_per_block_grids_holds_every_row_between_nodes() -> None:
+    """The coarse 2D reference lift: the check adds nodes for some blocks only, the result is trusted on the
+    full check grid, and reading its decision vector back (every row re-checked at every node it held and on the
+    check grid) trusts it too."""
+    task = task_from_dict(small_2d_lift("grids_solve"))
+    sol = predict(task)
+    assert sol.success, sol.summary()
+    by_block = sol.check_grid["constraint_only_nodes_by_block"]
+    assert by_block and sol.check_grid["refinements"] >= 1
+    n_blocks = len({name.split("[")[0] for name in LiftProblem(task, reference_subject()).node_names})
+    assert len(by_block) < n_blocks  # some block never needed a node between the objective nodes
+    assert sol.check_grid["max_excess"] <= max(sol.check_grid["tolerances"].values())
+    back = solution_from_vector(task, reference_subject(), sol.x)
+    assert back.success, back.summary()
