@@ -44,6 +44,7 @@ from liftpin.problem.splines import basis
 from liftpin.solve import predict
 from liftpin.subject import GRAVITY_M_S2, load_subject
 from liftpin.task import load_task
+from readme_blocks import write_block
 
 REPO = Path(__file__).resolve().parents[1]
 OUT = REPO / "benchmarks" / "out" / "moco"
@@ -245,6 +246,8 @@ def main() -> None:
                   f"{r['wall_s'] / best['wall_s']:.1f}x faster")
         else:
             print("  no liftpin run reaches its common effort")
+    if "--no-readme" not in sys.argv:
+        write_block("moco", readme_table(runs))
     figure = REPO / "benchmarks" / "results" / "moco_vs_liftpin.png"  # the README shows it
     _plot(runs, figure)
     print(f"figure: {figure}")
@@ -253,6 +256,29 @@ def main() -> None:
           "Hermite-Simpson collocation; each tool's own objective is a quadrature on its own grid (liftpin: "
           "trapezoid over its nodes). The liftpin constraints Moco's problem lacks are switched off in the "
           "pipeline's [constraints].")
+
+
+def readme_table(runs: list[dict]) -> str:
+    """The README's Moco block: every run on the common metric, then the time ratios."""
+    lines = [f"Measured by `python benchmarks/moco_baseline.py` (`make bench`) on this machine ({platform.machine()}, "
+             f"Python {platform.python_version()}), one solver at a time, single-threaded (liftpin: median of 3 "
+             "runs, wall time including build and initial guess; Moco: its `solve()`):", "",
+             "| tool | mesh | variables / constraints | iterations | wall time | own objective | common effort |",
+             "|---|---|---|---|---|---|---|"]
+    for r in runs:
+        lines.append(f"| {r['tool']} | {r['mesh']} | {r['nx'] or '?'} / {r['ng'] or '?'} | {r['iterations']} | "
+                     f"{r['wall_s']:.2f} s | {r['objective']:.4f} | {r['common']:.4f} |")
+    lift = [r for r in runs if r["tool"] == "liftpin"]
+    lines.append("")
+    for r in (r for r in runs if r["tool"] == "Moco"):
+        better = [x for x in lift if x["common"] <= r["common"]]
+        best = min(better, key=lambda x: x["wall_s"]) if better else None
+        lines.append(f"- Moco {r['mesh']}: **{r['wall_s'] / lift[0]['wall_s']:.1f}x** the time of liftpin "
+                     f"{lift[0]['mesh']} (the same mesh density for 15 intervals); "
+                     + (f"the fastest liftpin run at an equal or better common effort ({best['mesh']}) is "
+                        f"{r['wall_s'] / best['wall_s']:.1f}x faster." if best else
+                        "no liftpin run reaches its common effort."))
+    return "\n".join(lines)
 
 
 def _plot(runs: list[dict], path: Path) -> None:

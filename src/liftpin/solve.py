@@ -22,7 +22,6 @@ depend on the machine's core count.
 from __future__ import annotations
 
 import dataclasses
-import functools
 import time
 
 import casadi as ca
@@ -58,19 +57,33 @@ GUESSES = {  # seeds of the posture prediction [rad] by joint; each is tried, th
 }
 
 
-@functools.cache
-def _casadi_openblas() -> object | None:
-    """The OpenBLAS that casadi's IPOPT/MUMPS use (bundled under its own name, which threadpoolctl does not
-    recognise), or None where the wheel has none."""
+def _casadi_openblas() -> list[object]:
+    """The OpenBLAS libraries that casadi's IPOPT/MUMPS use (bundled under their own name, which threadpoolctl does
+    not recognise); empty where the wheel has none.
+
+    The wheel ships it three times as separate files (``.so``, ``.so.0``, ``.so.0.3``: a wheel keeps no
+    symlinks), and MUMPS loads the one its SONAME names, ``.so.0``. Opening another file loads a second copy
+    whose thread count MUMPS never sees, so this returns ``.so.0`` (loaded now if MUMPS has not loaded it yet, so
+    that MUMPS then shares it) and every copy already mapped into the process. (Before, ``.so`` was opened:
+    whenever an NLP had been built before the first solve, MUMPS ran its BLAS on every core and the answer
+    changed, e.g. the 2D reference 220.1 N against 224.6 N.)"""
     import ctypes
     from pathlib import Path
 
-    for path in sorted(Path(ca.__file__).parent.glob("libcasadi-tp-openblas*")):
+    folder = Path(ca.__file__).parent
+    try:
+        with open("/proc/self/maps", encoding="utf-8") as maps:
+            mapped = {line.split()[-1] for line in maps if "libcasadi-tp-openblas" in line}
+    except OSError:  # not Linux: the file MUMPS names
+        mapped = set()
+    paths = sorted(mapped | {str(p) for p in folder.glob("libcasadi-tp-openblas*.so.0")})
+    libs = []
+    for path in paths:
         try:
-            return ctypes.CDLL(str(path))
+            libs.append(ctypes.CDLL(path))
         except OSError:
             continue
-    return None
+    return libs
 
 
 def _single_thread():
@@ -78,9 +91,9 @@ def _single_thread():
     whatever OMP_NUM_THREADS says): casadi's bundled OpenBLAS directly, the others through threadpoolctl."""
     from threadpoolctl import threadpool_limits
 
-    lib = _casadi_openblas()
-    if lib is not None and hasattr(lib, "openblas_set_num_threads"):
-        lib.openblas_set_num_threads(1)
+    for lib in _casadi_openblas():
+        if hasattr(lib, "openblas_set_num_threads"):
+            lib.openblas_set_num_threads(1)
     return threadpool_limits(limits=1)
 
 
