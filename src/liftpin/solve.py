@@ -73,10 +73,13 @@ def _casadi_openblas() -> list[object]:
     folder = Path(ca.__file__).parent
     try:
         with open("/proc/self/maps", encoding="utf-8") as maps:
-            mapped = {line.split()[-1] for line in maps if "libcasadi-tp-openblas" in line}
-    except OSError:  # not Linux: the file MUMPS names
+            mapped = {line.split(maxsplit=5)[5].strip() for line in maps
+                      if "libcasadi-tp-openblas" in line and len(line.split(maxsplit=5)) == 6}
+    except OSError:  # not Linux
         mapped = set()
     paths = sorted(mapped | {str(p) for p in folder.glob("libcasadi-tp-openblas*.so.0")})
+    if not paths:  # another platform's names (.dylib, .dll): every copy the wheel has
+        paths = sorted(str(p) for p in folder.glob("libcasadi-tp-openblas*"))
     libs = []
     for path in paths:
         try:
@@ -468,7 +471,7 @@ def solution_from_vector(task: LiftTask, subject: Subject, x: np.ndarray) -> Sol
     g = prob.node_values(x, prob.node_s)
     lbg, ubg = prob.node_lbg, prob.node_ubg
     labels = np.array([f"{lab}:{nm}" for lab in prob.node_labels for nm in prob.node_names])
-    kept = prob.row_mask().ravel(order="F")  # the rows the solve held (each block on its own grid)
+    kept = prob.row_mask().ravel(order="F")  # a fresh problem: every row at every objective and pinned node
     viol = violations(g.ravel(order="F")[kept], lbg.ravel(order="F")[kept], ubg.ravel(order="F")[kept],
                       list(labels[kept]), 1e-4)
     check = check_grid(prob, x)

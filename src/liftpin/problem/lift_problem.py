@@ -175,9 +175,13 @@ class LiftProblem:
 
     def add_constraint_times(self, new: Mapping[float, Iterable[str]]) -> None:
         """Hold the blocks of ``new`` (normalised time -> block names) at those times as well: a time within 1e-9
-        of an existing node adds the blocks to that node."""
+        of a constraint-only node adds the blocks to that node; one within 1e-9 of an objective or pinned node
+        (which holds every block) adds nothing."""
         merged = {t: set(b) for t, b in self.extra.items()}
+        everywhere = np.array(sorted(set(self.objective_s.tolist()) | set(self.pinned_s)))
         for t, blocks in new.items():
+            if np.min(np.abs(everywhere - t)) <= 1e-9:
+                continue  # an objective or pinned node holds every block already
             near = [o for o in merged if abs(o - t) <= 1e-9]
             merged.setdefault(near[0] if near else float(t), set()).update(blocks)
         self.set_constraint_times(merged)

@@ -198,6 +198,8 @@ def build_nlp(x_sx: ca.SX, p_sx: ca.SX, nodes: NodeTerms, glob: GlobalTerms, opt
         """The rows of A that feed the differentiated entries of the nodes ``at`` (node-major)."""
         return _dm(nodes.a[(np.asarray(at)[:, None] * nz + np.arange(nv)[None, :]).ravel()])
 
+    if nodes.groups and nodes.main_nodes is None:
+        raise ValueError("NodeTerms with groups needs main_nodes: the nodes that are not constraint-only")
     main = nodes.main()
     everywhere = len(main) == n  # the main function at every node: no group, no column selection
     if not everywhere and np.any(nodes.weights[np.setdiff1d(np.arange(n), main)] != 0):
