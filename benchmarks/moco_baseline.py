@@ -69,7 +69,7 @@ def inverse_dynamics(prob: LiftProblem, duration: float, q: np.ndarray, v: np.nd
     m = len(q)
     weight = prob.task.motion.box_weight_N
     z = np.hstack([q, v * duration, a * duration**2, np.full((m, 1), weight), np.full((m, 1), duration),
-                   np.ones((m, 1))])
+                   np.ones((m, 1)), np.tile(prob.flavour.params.values, (m, 1))])  # the subject's numbers last
     fn = prob.report_function()
     out = fn.map(m)(z.T)
     tau = np.array(out[fn.name_out().index("tau")]).T
@@ -203,7 +203,8 @@ def main() -> None:
     if not first.success:
         raise SystemExit("liftpin did not converge:\n" + first.summary())
     cols = list(first.joint_names)
-    prob = LiftProblem(task, subject, load_model("sagittal10", subject))  # model, inverse dynamics, effort
+    # model, inverse dynamics, effort; the subject's numbers baked in (Moco gets the strength bounds as numbers)
+    prob = LiftProblem(task, subject, load_model("sagittal10", subject), shared=False)
     independent = prob.flavour.independent
     ends = {f"{label}_posture_rad": {c: float(first.trajectories["q"][k, cols.index(c)]) for c in independent}
             for label, k in (("start", 0), ("end", -1))}
