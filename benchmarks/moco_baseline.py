@@ -235,14 +235,10 @@ def main() -> None:
     (OUT / "runs.json").write_text(json.dumps(
         [{k: v for k, v in r.items() if k not in ("solution", "q", "time")} for r in runs], default=float))
     print()
-    lift = [r for r in runs if r["tool"] == "liftpin"]
-    for r in (r for r in runs if r["tool"] == "Moco"):
-        same = lift[0]
+    for r, same, best in ratios(runs):
         print(f"Moco {r['mesh']}: {r['wall_s'] / same['wall_s']:.1f}x the time of liftpin {same['mesh']} "
               f"(common effort {r['common']:.5f} vs {same['common']:.5f})")
-        better = [x for x in lift if x["common"] <= r["common"]]
-        if better:
-            best = min(better, key=lambda x: x["wall_s"])
+        if best is not None:
             print(f"  fastest liftpin run at an equal or better common effort: {best['mesh']}, "
                   f"{r['wall_s'] / best['wall_s']:.1f}x faster")
         else:
@@ -259,6 +255,17 @@ def main() -> None:
           "pipeline's [constraints].")
 
 
+def ratios(runs: list[dict]) -> list[tuple[dict, dict, dict | None]]:
+    """For each Moco run: itself, liftpin's base run (the same mesh density for 15 intervals) and the fastest
+    liftpin run at an equal or better common effort (None when no liftpin run reaches it)."""
+    lift = [r for r in runs if r["tool"] == "liftpin"]
+    out = []
+    for r in (r for r in runs if r["tool"] == "Moco"):
+        better = [x for x in lift if x["common"] <= r["common"]]
+        out.append((r, lift[0], min(better, key=lambda x: x["wall_s"]) if better else None))
+    return out
+
+
 def readme_table(runs: list[dict]) -> str:
     """The README's Moco block: every run on the common metric, then the time ratios."""
     lines = [f"Measured by `python benchmarks/moco_baseline.py` (`make bench`) on this machine ({platform.machine()}, "
@@ -269,13 +276,10 @@ def readme_table(runs: list[dict]) -> str:
     for r in runs:
         lines.append(f"| {r['tool']} | {r['mesh']} | {r['nx'] or '?'} / {r['ng'] or '?'} | {r['iterations']} | "
                      f"{r['wall_s']:.2f} s | {r['objective']:.4f} | {r['common']:.4f} |")
-    lift = [r for r in runs if r["tool"] == "liftpin"]
     lines.append("")
-    for r in (r for r in runs if r["tool"] == "Moco"):
-        better = [x for x in lift if x["common"] <= r["common"]]
-        best = min(better, key=lambda x: x["wall_s"]) if better else None
-        lines.append(f"- Moco {r['mesh']}: **{r['wall_s'] / lift[0]['wall_s']:.1f}x** the time of liftpin "
-                     f"{lift[0]['mesh']} (the same mesh density for 15 intervals); "
+    for r, same, best in ratios(runs):
+        lines.append(f"- Moco {r['mesh']}: **{r['wall_s'] / same['wall_s']:.1f}x** the time of liftpin "
+                     f"{same['mesh']} (the same mesh density for 15 intervals); "
                      + (f"the fastest liftpin run at an equal or better common effort ({best['mesh']}) is "
                         f"{r['wall_s'] / best['wall_s']:.1f}x faster." if best else
                         "no liftpin run reaches its common effort."))

@@ -21,7 +21,6 @@ import dataclasses
 import json
 import os
 import platform
-import subprocess
 import time
 from pathlib import Path
 
@@ -30,7 +29,7 @@ from liftpin.problem.lift_problem import LiftProblem
 from liftpin.solve import predict
 from liftpin.subject import load_subject
 from liftpin.task import load_task
-from readme_blocks import write_block
+from readme_blocks import tree_commit, write_block
 
 REPO = Path(__file__).resolve().parents[1]
 DEFAULT = ["pipelines/subject8_2d.toml", "pipelines/ayoub1998_sagittal5_16kg.toml", "pipelines/subject8_3d.toml"]
@@ -98,19 +97,8 @@ def moco_ratio() -> str:
             f"{m['common']:.4f} (`benchmarks/moco_baseline.py`, {stamp})")
 
 
-def _commit() -> str:
-    try:
-        out = subprocess.run(["git", "-C", str(REPO), "rev-parse", "--short", "HEAD"], capture_output=True,
-                             text=True, check=True).stdout.strip()
-        dirty = subprocess.run(["git", "-C", str(REPO), "status", "--porcelain", "--untracked-files=no", "src"],
-                               capture_output=True, text=True, check=True).stdout.strip()
-        return out + (" + uncommitted changes in src" if dirty else "")
-    except (OSError, subprocess.CalledProcessError):
-        return "unknown"
-
-
-def summary(rows: list[dict]) -> str:
-    lines = [f"Measured by `python benchmarks/profile.py` (`make bench`) at commit {_commit()} on this machine "
+def summary(rows: list[dict], commit: str) -> str:
+    lines = [f"Measured by `python benchmarks/profile.py` (`make bench`) at commit {commit} on this machine "
              f"({platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}), one process, "
              "compile cache warm:", "",
              "| case | target | build + solve | vs target | IPOPT runs | iterations | nodes / constraints (last run) "
@@ -135,8 +123,9 @@ def main() -> None:
     args = parser.parse_args()
     print(f"machine: {platform.machine()}, {os.cpu_count()} cores, python {platform.python_version()}; columns: "
           "wall seconds per NLP function, 'ipopt' = the rest of the run (IPOPT's own work)")
+    commit = tree_commit()  # of the tree measured (taken before the runs)
     rows = [profile(REPO / arg) for arg in args.pipelines]
-    table = summary(rows)
+    table = summary(rows, commit)
     print("\n" + table)
     if args.readme:
         write_block("speed", table)

@@ -1,12 +1,28 @@
 """The generated blocks of README.md: text between ``<!-- NAME:start -->`` and ``<!-- NAME:end -->`` that a script
 in ``benchmarks/`` rewrites (results, cmc, checks, sensitivity, calibration, sweep). One reader and one writer, so
-every script refuses missing markers the same way and never touches the text around its block."""
+every script refuses missing markers the same way and never touches the text around its block; and the commit
+stamp the blocks carry."""
 
 from __future__ import annotations
 
+import subprocess
 from pathlib import Path
 
-README = Path(__file__).resolve().parents[1] / "README.md"
+REPO = Path(__file__).resolve().parents[1]
+README = REPO / "README.md"
+
+
+def tree_commit() -> str:
+    """The short commit of the tree a measurement runs on, ``+changes`` when ``src/`` has uncommitted changes
+    (``unknown`` outside git). Take it before measuring."""
+    try:
+        text = subprocess.run(["git", "-C", str(REPO), "rev-parse", "--short", "HEAD"], capture_output=True,
+                              text=True, check=True).stdout.strip()
+        dirty = subprocess.run(["git", "-C", str(REPO), "status", "--porcelain", "--untracked-files=no", "src"],
+                               capture_output=True, text=True, check=True).stdout.strip()
+        return text + ("+changes" if dirty else "")
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
 
 
 def markers(name: str) -> tuple[str, str]:

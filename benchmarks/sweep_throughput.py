@@ -17,7 +17,6 @@ import json
 import os
 import platform
 import shutil
-import subprocess
 import tempfile
 from datetime import UTC, datetime
 from pathlib import Path
@@ -25,23 +24,12 @@ from pathlib import Path
 import pandas as pd
 
 from liftpin.sweep import load_population, run_sweep
-from readme_blocks import read_block, write_block
+from readme_blocks import read_block, tree_commit, write_block
 
 REPO = Path(__file__).resolve().parents[1]
 HEADER = ("| date (UTC) | commit | population | samples | workers | compile cache | converged | wall [s] | "
           "predictions/min | median sample [s] | median build [s] | median solve [s] |")
 RULE = "|---|---|---|---|---|---|---|---|---|---|---|---|"
-
-
-def _commit() -> str:
-    try:
-        text = subprocess.run(["git", "-C", str(REPO), "rev-parse", "--short", "HEAD"], capture_output=True,
-                              text=True, check=True).stdout.strip()
-        dirty = subprocess.run(["git", "-C", str(REPO), "status", "--porcelain", "--untracked-files=no", "src"],
-                               capture_output=True, text=True, check=True).stdout.strip()
-        return text + ("+changes" if dirty else "")
-    except (OSError, subprocess.CalledProcessError):
-        return "unknown"
 
 
 def measure(population: Path, workers: int, warm_cache: bool = False, keep: Path | None = None) -> dict:
@@ -67,7 +55,7 @@ def measure(population: Path, workers: int, warm_cache: bool = False, keep: Path
     attempted = df[df["status"] != "invalid_subject"]
     return {
         "date_utc": datetime.now(UTC).strftime("%Y-%m-%d %H:%M"),
-        "commit": _commit(),
+        "commit": tree_commit(),
         "machine": f"{platform.machine()}, {os.cpu_count()} cores, python {platform.python_version()}",
         "population": population.name,
         "task": spec.base_task.study.name,
