@@ -470,10 +470,8 @@ def solution_from_vector(task: LiftTask, subject: Subject, x: np.ndarray) -> Sol
                            f"{prob.layout.nx}")
     g = prob.node_values(x, prob.node_s)
     lbg, ubg = prob.node_lbg, prob.node_ubg
-    labels = np.array([f"{lab}:{nm}" for lab in prob.node_labels for nm in prob.node_names])
-    kept = prob.row_mask().ravel(order="F")  # a fresh problem: every row at every objective and pinned node
-    viol = violations(g.ravel(order="F")[kept], lbg.ravel(order="F")[kept], ubg.ravel(order="F")[kept],
-                      list(labels[kept]), 1e-4)
+    labels = [f"{lab}:{nm}" for lab in prob.node_labels for nm in prob.node_names]
+    viol = violations(g.ravel(order="F"), lbg.ravel(order="F"), ubg.ravel(order="F"), labels, 1e-4)
     check = check_grid(prob, x)
     between = check.pop("violated") if task.solver.refine else []
     check.pop("violated", None)

@@ -94,6 +94,12 @@ class Layout:
         return float(self.loads_N(x).sum())
 
 
+def _merge_time(times: dict[float, set[str]], t: float, blocks: Iterable[str]) -> None:
+    """Add ``blocks`` to the entry of ``times`` within 1e-9 of ``t`` (a new entry at ``t`` if none)."""
+    near = [o for o in times if abs(o - t) <= 1e-9]
+    times.setdefault(near[0] if near else t, set()).update(blocks)
+
+
 class LiftProblem:
     """Builds the IPOPT problem of a lift task on its model's flavour (see the module docstring)."""
 
@@ -182,8 +188,7 @@ class LiftProblem:
         for t, blocks in new.items():
             if np.min(np.abs(everywhere - t)) <= 1e-9:
                 continue  # an objective or pinned node holds every block already
-            near = [o for o in merged if abs(o - t) <= 1e-9]
-            merged.setdefault(near[0] if near else float(t), set()).update(blocks)
+            _merge_time(merged, float(t), blocks)
         self.set_constraint_times(merged)
 
     def block_rows(self, name: str) -> np.ndarray:
@@ -322,8 +327,7 @@ class LiftProblem:
                 if self.node_blocks[k] is None or block in self.node_blocks[k]:
                     continue  # held there already
                 t = float(known[k])
-            near = [o for o in out if abs(o - t) <= 1e-9]
-            out.setdefault(near[0] if near else t, set()).add(block)
+            _merge_time(out, t, {block})
         return out
 
     def _peak_times(self, x: np.ndarray, found: list[tuple[int, int]], s: np.ndarray,
