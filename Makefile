@@ -40,9 +40,11 @@ run: $(STAMP)
 	$(BIN)/python benchmarks/independent_checks.py
 	$(BIN)/python benchmarks/lift_kinematics.py
 
-# The default test suite (slow tests deselected; see pyproject markers), then the linter.
+# The default test suite (slow tests deselected; see pyproject markers) on two worker processes (pytest-xdist;
+# CI has 2 cores, and every IPOPT solve runs on one thread), then the linter. TEST_WORKERS=1 runs it serially.
+TEST_WORKERS ?= 2
 test: $(STAMP)
-	$(BIN)/python -m pytest -m "not slow" -q
+	$(BIN)/python -m pytest -m "not slow" -q -n $(TEST_WORKERS)
 	$(BIN)/ruff check src tests benchmarks
 
 # Speed: the symbolic dynamics, liftpin against Moco (when OpenSim is installed), then the verified reference

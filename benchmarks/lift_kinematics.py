@@ -42,7 +42,6 @@ from readme_blocks import read_block, tree_commit, write_block
 REPO = Path(__file__).resolve().parents[1]
 # the 1998 case is left out: its 5-link body has a rigid trunk and no pelvis, so none of the angles below exist
 CASES = ("subject8_2d", "subject8_3d", "lift15kg_held_2d")
-AT_BOUND_DEG = 0.5
 
 PUBLISHED = [
     ("Plamondon et al. 2010 (Ergonomics 53:1239), experts, at maximum back loading", "lumbar 54 (SD 11)", "",
@@ -69,29 +68,24 @@ def _angles(table: pd.DataFrame, row: int, spatial: bool) -> dict[str, float]:
             "trunk": float(r["q_pelvis_tilt"] + spine)}
 
 
-def _limits(model_name: str, subject: str) -> tuple[dict[str, tuple[float, float]], float]:
-    """Range limits [deg] of every joint of the model, and the spine's flexion limit [deg] (3D: lumbar +
-    thoracic)."""
+def _spine_limit(model_name: str, subject: str) -> float:
+    """The spine's flexion limit [deg] of the model (3D: lumbar + thoracic)."""
     from liftpin.model import load_model
     from liftpin.subject import load_subject
 
-    loaded = load_model(model_name, load_subject(subject))
-    limits = {j.name: (float(np.degrees(j.lower)), float(np.degrees(j.upper))) for j in loaded.skeleton.joints}
+    joints = load_model(model_name, load_subject(subject)).skeleton.joints
+    limits = {j.name: float(np.degrees(j.upper)) for j in joints}
     if "spine_flexion" in limits:
-        return limits, limits["spine_flexion"][1]
-    return limits, limits["lumbar_flexion"][1] + limits["thoracic_flexion"][1]
+        return limits["spine_flexion"]
+    return limits["lumbar_flexion"] + limits["thoracic_flexion"]
 
 
-def _at_bounds(table: pd.DataFrame, row: int, limits: dict[str, tuple[float, float]]) -> list[str]:
-    out = []
-    for name, (lo, hi) in limits.items():
-        column = f"q_{name}"
-        if column not in table or name.startswith("pelvis_t"):
-            continue
-        value = float(table[column].iloc[row])
-        if min(abs(value - lo), abs(value - hi)) <= AT_BOUND_DEG:
-            out.append(f"{name} {value:.0f}°")
-    return out
+def _at_bounds(result: dict, instant: str) -> list[str]:
+    """The joints at a range limit at ``instant`` ("start"/"end") from result.json (liftpin.static_ends), each
+    with "forced" (by the task: the box cannot be held with it 5° inside) or "choice" (of the objective)."""
+    verdict = {True: "forced", False: "choice", None: "untested"}
+    return [f"{e['joint']} {e['angle_deg']:.0f}° ({verdict[e['forced']]})"
+            for e in (result.get("joints_at_range_bounds") or {}).get(instant, [])]
 
 
 def rows_of(folder: Path) -> list[list[str]]:
@@ -100,7 +94,7 @@ def rows_of(folder: Path) -> list[list[str]]:
     result = json.loads((folder / "result.json").read_text())
     table = pd.read_csv(folder / "trajectories.csv")
     spatial = result["flavour"] == "spatial"
-    limits, spine_max = _limits(result["model"], task["study"]["subject"])
+    spine_max = _spine_limit(result["model"], task["study"]["subject"])
     out = []
     for label, row in (("start", 0), ("end", len(table) - 1)):
         a = _angles(table, row, spatial)
@@ -110,7 +104,7 @@ def rows_of(folder: Path) -> list[list[str]]:
         if label == "start":
             total = a["ankle"] + a["hip"] + a["lumbar"]
             index = f"{a['knee'] / total:.2f}" if total > 0 else ""
-        bound = ", ".join(_at_bounds(table, row, limits)) or "none"
+        bound = ", ".join(_at_bounds(result, label)) or "none"
         out.append([f"`{folder.name}` {label} (t = {table['time_s'].iloc[row]:.2f} s)", spine, f"{a['hip']:.1f}",
                     f"{a['knee']:.1f}", f"{a['ankle']:.1f}", f"{a['trunk']:.1f}", share, index, bound])
     return out

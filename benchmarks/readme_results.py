@@ -19,34 +19,12 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from liftpin.report.limits import range_bound_texts
 from readme_blocks import read_block, write_block
 
 REPO = Path(__file__).resolve().parents[1]
 STUDIES = ["subject8_2d", "subject8_3d", "ayoub1998_sagittal5_16kg", "lift15kg_held_2d"]
 EQUALITIES = ("static_start", "static_end", "box_start", "box_end")
-
-
-def _joints_at_bounds(folder: Path, result: dict) -> tuple[list[str], list[str]]:
-    """Joints within 0.5 deg of a range limit at t = 0 and at t = T (from trajectories.csv and the URDF)."""
-    from liftpin.model import load_model
-    from liftpin.subject import load_subject
-
-    task = json.loads((folder / "task.json").read_text())
-    loaded = load_model(result["model"], load_subject(task["study"]["subject"]))
-    table = pd.read_csv(folder / "trajectories.csv")
-    out = []
-    for row in (0, len(table) - 1):
-        names = []
-        for joint in loaded.skeleton.joints:
-            column = f"q_{joint.name}"
-            if column not in table or joint.name.startswith("pelvis_t"):
-                continue
-            value = np.radians(table[column].iloc[row])
-            if min(abs(value - joint.lower), abs(value - joint.upper)) <= np.radians(0.5):
-                side = "lower" if abs(value - joint.lower) < abs(value - joint.upper) else "upper"
-                names.append(f"{joint.name} ({side}, {np.degrees(value):.0f}°)")
-        out.append(names)
-    return out[0], out[1]
 
 
 def _toe_check(folder: Path, result: dict) -> str:
@@ -148,7 +126,7 @@ def section() -> str:
             split = f" (right {result['weight_right_N']:.1f}, left {result['weight_left_N']:.1f})"
         lines.append(f"| **liftpin** | **{w:.1f}**{split} | **{t:.3f}** | |")
         check = result.get("check_grid", {})
-        start, end = _joints_at_bounds(folder, result)
+        bounds = range_bound_texts(result)
         solver = result["solver"]
         lines += ["",
                   f"- trusted: **{'yes' if result['solver']['success'] else 'NO'}**; {len(solver['runs'])} IPOPT "
@@ -159,8 +137,8 @@ def section() -> str:
                   f"{check.get('constraint_only_nodes', 0)}, largest COP excess "
                   f"{check.get('max_excess_by_constraint', {}).get('cop_in_foot', float('nan')):.1e};",
                   f"- binding at the optimum: {_binding(result)};",
-                  f"- joints at a range bound at t = 0: {', '.join(start) or 'none'}; at t = T: "
-                  f"{', '.join(end) or 'none'}.", ""]
+                  f"- joints at a range limit at t = 0: {'; '.join(bounds.get('start', [])) or 'none'};",
+                  f"- at t = T: {'; '.join(bounds.get('end', [])) or 'none'}.", ""]
         lines[-1:-1] = [_toe_check(folder, result)]
         readback = _readback(folder, result)
         if readback:

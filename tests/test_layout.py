@@ -16,7 +16,7 @@ STAGES = {  # module (or package) -> stage number
     "dynamics": 2,
     "problem": 3,
     "progress": 3,  # the IPOPT iteration callback
-    "solution": 4, "solve": 5, "folder": 5,
+    "solution": 4, "solve": 5, "folder": 5, "static_ends": 5,
     "results": 6, "plots": 6, "report": 6, "export": 6, "opensim_tools": 6, "muscles": 7, "calibrate": 7, "sweep": 7,
     "cli": 8,
 }

@@ -229,6 +229,7 @@ def test_scaled_target_has_the_subjects_mass_and_thigh(pred2d, shared_dir, tmp_p
     assert info["distances"]["hip_r|walker_knee_r"] == pytest.approx(thigh, rel=1e-3)
 
 
+@pytest.mark.slow  # 90 s; make run runs the same static optimization on the 2D reference
 @needs_opensim
 def test_static_optimization_on_rajagopal2016_2d(pred2d, shared_dir) -> None:
     """Done-when of issue 14 (2D): SO on the scaled Rajagopal2016 converges with a pelvis residual force RMS at

@@ -96,6 +96,7 @@ def test_one_library_builds_each_persons_problem(tmp_path, monkeypatch, rng) -> 
     np.testing.assert_array_equal(nlp_shared.ubg, nlp_baked.ubg)
 
 
+@pytest.mark.slow  # 55 s; the default suite keeps test_one_library_builds_each_persons_problem
 def test_a_person_solved_with_anothers_library_equals_a_separate_build(tmp_path, monkeypatch) -> None:
     """Two people solved in a row by one compiled library give, for the second, exactly what a fresh build of
     the second alone gives: nothing of the first person stays in the shared library."""

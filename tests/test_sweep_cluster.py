@@ -137,6 +137,7 @@ def test_a_killed_worker_does_not_lose_a_sample(killed_worker_sweep) -> None:
     assert summary["engine"].startswith("dask.distributed") and "scheduler tcp://" in summary["engine"]
 
 
+@pytest.mark.slow  # 65 s; the default suite keeps the killed-worker test on the same sweep
 def test_an_interrupted_sweep_resumes_without_recomputing(tmp_path, killed_worker_sweep) -> None:
     population = _files(tmp_path)
     out = tmp_path / "out"

@@ -156,6 +156,7 @@ def result_dict(sol: Solution, task: LiftTask) -> dict[str, object]:
         "normalization": sol.normalization,
         "ergonomics": ergonomic_outputs(sol),
         "experiment_rms_deg": rms_errors_deg(sol, task),
+        "joints_at_range_bounds": sol.range_bounds,
     }
     if sol.flavour == "spatial":
         tr = sol.trajectories

@@ -114,8 +114,11 @@ class Solution:
     failure: str | None = None  # why the run sequence stopped early, if it did
     sizes: dict[str, int] = field(default_factory=dict)  # variables, constraints, nodes of the final problem
     descriptions: dict[str, str] = field(default_factory=dict)  # models behind reported quantities, in words
+    # computes the joints at a range limit at "start" and "end" (liftpin.static_ends.range_bounds): see
+    # :attr:`range_bounds`, which calls it once, when first asked
+    range_check: Callable[[], dict[str, list[dict]]] | None = None
     _unsealed: bool = False
-    _cache: dict[str, dict[str, np.ndarray]] = field(default_factory=dict, repr=False)
+    _cache: dict[str, dict] = field(default_factory=dict, repr=False)
 
     # --- trust -------------------------------------------------------------------------------------------------
     @property
@@ -191,6 +194,16 @@ class Solution:
         if "nodes" not in self._cache:
             self._cache["nodes"] = self.sample(self.node_s)
         return self._cache["nodes"]
+
+    @property
+    def range_bounds(self) -> dict[str, list[dict]]:
+        """The joints at a range limit at ``"start"`` and ``"end"``, each with the room [deg] inside it at which
+        a static posture still holds the box and whether the task forces the limit
+        (:func:`liftpin.static_ends.range_bounds`; computed on first use, a few seconds in 2D and about a minute
+        in 3D); empty for a solution without the problem behind it."""
+        if "range_bounds" not in self._cache:
+            self._cache["range_bounds"] = self.range_check() if self.range_check is not None else {}
+        return self._cache["range_bounds"]
 
     def column(self, name: str, traj: dict[str, np.ndarray] | None = None) -> np.ndarray:
         """Joint angle [rad or m] of joint ``name`` over the output grid."""

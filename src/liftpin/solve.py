@@ -15,6 +15,10 @@ is repeated with constraint-only nodes at the peaks. Initial guess: sagittal, st
 end box locations joined by a ramp, holding 50 N for ``max_weight`` (or the lowest allowed weight when no posture
 holds 50 N within every limit); spatial, the sagittal10 prediction of the same task.
 
+Every solution can tell its joints at a range limit at the start and the end (``Solution.range_bounds``, computed
+when first asked, e.g. for result.json, by :mod:`liftpin.static_ends`): how far inside its limit each could be
+held with the box still held statically, so that a limit the task forces is told from one the objective chose.
+
 IPOPT's linear algebra runs on one BLAS/OpenMP thread whatever the environment says, so the answer does not
 depend on the machine's core count.
 """
@@ -31,6 +35,7 @@ from liftpin import experiment
 from liftpin.exceptions import InvalidFieldError, LiftpinError
 from liftpin.problem.lift_problem import LOG_OFFSET_N, WEIGHT_SCALE_N, LiftProblem
 from liftpin.solution import Solution, SolverRun, Violation, violations
+from liftpin.static_ends import least_static_effort_end, range_bounds
 from liftpin.subject import Subject, load_subject
 from liftpin.task import LiftTask
 
@@ -461,6 +466,12 @@ def _predict(task: LiftTask, subject: Subject | None, progress: bool | None,
                 x[prob.layout.t_index] = t
     else:
         x0 = np.clip(_start_vector(start, prob), lbx, ubx)
+    if task.motion.end_posture == "least_static_effort":
+        # the end posture of least static effort, found from the initial guess's end, fixes the end of the lift
+        log.note("end posture: least static effort holding the box at its end place")
+        prob.fixed_end = least_static_effort_end(prob, x0[0][1] if isinstance(x0, list) else x0)
+        lbx, ubx = prob.bounds()
+        x0 = [(t, np.clip(x, lbx, ubx)) for t, x in x0] if isinstance(x0, list) else np.clip(x0, lbx, ubx)
     refiner = Refiner(prob, lbx, ubx, log)
     runs, norm, built, failure = solve_sequence(built, x0, lbx, ubx, prob, log, refine=refiner)
     starts = norm.pop("starts", [])
@@ -519,6 +530,7 @@ def _solution_of(prob: LiftProblem, x: np.ndarray, **fields) -> Solution:
         loads_N={(h or "hands"): float(w) for h, w in zip(fl.hand_labels, loads, strict=True)},
         lift_time_s=float(x[lay.t_index]), sampler=lambda s: prob.sample(x, s), x_final=x,
         node_s=prob.objective_s.copy(), joint_names=list(model.names[1:]), strength_dofs=list(fl.strength),
+        range_check=lambda: range_bounds(prob, x),
         contacts=[c.label or "feet" for c in prob.quantities.contacts], hands=[h or "hands" for h in fl.hand_labels],
         descriptions=dict(fl.descriptions), **fields,
     )
@@ -541,7 +553,8 @@ def solution_from_vector(task: LiftTask, subject: Subject, x: np.ndarray) -> Sol
     check.pop("violated", None)
     run = SolverRun("read back", "Solve_Succeeded" if not viol else "Read_Back_Violated", 0, 0.0, float("nan"), x,
                     np.zeros(0))
-    return _solution_of(prob, np.asarray(x, dtype=float), objective=float("nan"), runs=[run], build_s=0.0,
+    x = np.asarray(x, dtype=float)
+    return _solution_of(prob, x, objective=float("nan"), runs=[run], build_s=0.0,
                         max_violation=max([0.0] + [v.amount for v in viol + between]), violated=viol + between,
                         check_grid=check)
 

@@ -110,7 +110,14 @@ class Motion:
     held at rest in the end posture for this long, and the static effort of that posture over it is added to the
     effort of the lift (``∫₀ᵀ effort dt + hold_end_s · effort(T)``, in both objectives). 0 (default): the effort of
     the lift alone, as in Ayoub (1998) Eq. 1 and Eq. 9 of Zaman et al. (2021), where the end posture costs
-    nothing beyond t = T."""
+    nothing beyond t = T.
+
+    ``end_posture`` (a lift that ends held in the hands, ``table.kind = "none"``, ``min_effort``): ``"free"``
+    (default) leaves the end posture to the objective; ``"least_static_effort"`` makes it the posture of least
+    static effort that holds the box at its end place within every node constraint (with the angles of
+    ``end_posture_rad``, if any): the limit of an ever longer ``hold_end_s``, where the holding outweighs the lift,
+    and the posture the body would hold the box in. It is found before the lift (``liftpin.static_ends``) and
+    fixes the end."""
 
     lift_time_s: number(0.1, 10.0) | None = None
     lift_time_bounds_s: pair(0.1, 10.0) = (0.5, 3.0)
@@ -119,6 +126,7 @@ class Motion:
     start_posture_rad: dict[str, number(-2 * math.pi, 2 * math.pi)] = field(default_factory=dict)
     end_posture_rad: dict[str, number(-2 * math.pi, 2 * math.pi)] = field(default_factory=dict)
     hold_end_s: number(0.0, 600.0) = 0.0
+    end_posture: Literal["free", "least_static_effort"] = "free"
 
     def __post_init__(self) -> None:
         check_order("lift_time_bounds_s", self.lift_time_bounds_s, "s")
@@ -398,6 +406,19 @@ class LiftTask:
             raise InvalidFieldError("motion.hold_end_s", motion.hold_end_s,
                                     "0 with a table (the box ends resting on it, nothing is held); a holding time "
                                     "needs table.kind = 'none'", source)
+        if motion.end_posture == "least_static_effort":
+            why = None
+            if table.kind != "none":
+                why = "table.kind = 'none' (with a table the box ends resting on it, nothing is held)"
+            elif self.objective.kind != "min_effort":
+                why = ("objective.kind = 'min_effort' (the posture that holds the box depends on its weight, which "
+                       "a max_weight task finds)")
+            elif motion.hold_end_s > 0:
+                why = ("motion.hold_end_s = 0 (it fixes the end posture, and holding a fixed posture costs the same "
+                       "whatever the lift)")
+            if why:
+                raise InvalidFieldError("motion.end_posture", motion.end_posture,
+                                        f"'free'; 'least_static_effort' needs {why}", source)
         if table.kind == "table":  # the box ends resting on the table
             if table.height_m > end.box_bottom_z_m + 1e-9:
                 raise InvalidFieldError("end.box_bottom_z_m", end.box_bottom_z_m,

@@ -46,7 +46,7 @@ from liftpin.task import LiftTask
 WEIGHT_SCALE_N = 100.0  # hand-load variables in hectonewtons (order 1)
 CHANNEL_SCALE = 100.0  # extra spline channels in hN / hN·m
 LOG_OFFSET_N = 10.0  # the 10 N of log(W + 10) in Eq. 9 (Zaman et al. 2021)
-SYMMETRY_RAD = 0.1  # 3D: |P_right - P_left| <= 0.1 rad on every paired joint's control points (Table 1 row 8)
+SYMMETRY_RAD = 0.1  # 3D: |P_right - P_left| <= 0.1 rad on every paired joint's control points (Table 1 row 9)
 WEIGHT_DIFFERENCE_N = (0.0, 20.0)  # 3D: 0 <= W_R - W_L <= 20 N (Eq. 12)
 GLOBAL_BLOCKS = ("static_start", "static_end", "box_start", "box_end", "kinematic_symmetry", "hand_load_difference")
 FLAVOURS = {"sagittal5": Sagittal, "sagittal10": Sagittal, "full40": Spatial}
@@ -146,6 +146,9 @@ class LiftProblem:
         self.pinned_s = sorted({float(t) for b in blocks for t in b.times})
         self.quantities = nq
         self._report = None
+        # [rad] the independent joints at t = T, fixed (motion.end_posture = "least_static_effort", set by the
+        # solve before the runs); None: the end is free within the joint ranges
+        self.fixed_end: np.ndarray | None = None
         self.set_constraint_times({})
 
     @property
@@ -387,13 +390,17 @@ class LiftProblem:
             blocks.append(Block(label, ca.vertcat(*rows), 0.0, 0.0, ["x", "z"] + (["y"] if spatial else [])))
         blocks += self.experiment_blocks(joints)
         if spatial:
-            pairs = [(j, fl.independent.index(name[:-2] + "_l")) for j, name in enumerate(fl.independent)
-                     if name.endswith("_r")]
-            sym = ca.vertcat(*[joints[:, jr] - joints[:, jl] for jr, jl in pairs])
+            sym = ca.vertcat(*[joints[:, jr] - joints[:, jl] for jr, jl in self.symmetry_pairs()])
             blocks.append(Block("kinematic_symmetry", sym, -SYMMETRY_RAD, SYMMETRY_RAD))
             w_r, w_l = (x[i] for i in lay.load_index)
             blocks.append(Block("hand_load_difference", WEIGHT_SCALE_N * (w_r - w_l), *WEIGHT_DIFFERENCE_N))
         return blocks
+
+    def symmetry_pairs(self) -> list[tuple[int, int]]:
+        """(right, left) indices in ``flavour.independent`` of the paired joints that the 3D kinematic symmetry
+        holds within ±:data:`SYMMETRY_RAD` (Zaman et al. 2021, Table 1 row 9)."""
+        ind = self.flavour.independent
+        return [(j, ind.index(name[:-2] + "_l")) for j, name in enumerate(ind) if name.endswith("_r")]
 
     def experiment_blocks(self, joints: ca.SX) -> list[Block]:
         """Measured joint angles at t = 0, T/4, T/2, 3T/4, T within the task tolerance (none without data)."""
@@ -443,8 +450,9 @@ class LiftProblem:
         return hold * o_end / x[self.layout.t_index]
 
     def bounds(self) -> tuple[np.ndarray, np.ndarray]:
-        """Variable bounds: joint ranges on the control points (fixed start/end postures by joint name), the
-        weight and time bounds of the task. The extra channels are free (their rows bound them)."""
+        """Variable bounds: joint ranges on the control points (fixed start/end postures by joint name, and
+        :attr:`fixed_end`), the weight and time bounds of the task. The extra channels are free (their rows bound
+        them)."""
         lay, task, fl = self.layout, self.task, self.flavour
         lbx, ubx = np.full(lay.nx, -np.inf), np.full(lay.nx, np.inf)
         joints = {j.name: j for j in self.loaded.skeleton.joints}
@@ -462,6 +470,10 @@ class LiftProblem:
                     raise InvalidFieldError(f"motion.{label}.{name}", angle, f"within the joint range [{lo:.4g}, "
                                             f"{hi:.4g}] rad")
                 k = lay.p_index(row, fl.independent.index(name))
+                lbx[k] = ubx[k] = angle
+        if self.fixed_end is not None:
+            for j, angle in enumerate(self.fixed_end):
+                k = lay.p_index(lay.n_ctrl - 1, j)
                 lbx[k] = ubx[k] = angle
         share = 1.0 / lay.n_loads
         if task.objective.kind == "min_effort":

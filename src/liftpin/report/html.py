@@ -152,6 +152,12 @@ def _headline(pred: PredictionFolder) -> str:
                        + _e(", ".join(ratios)) + ".</p>")
         else:
             out.append("<p>result.json lists no active constraints.</p>")
+    bounds = limits_mod.range_bound_texts(result)
+    if any(bounds.values()):
+        items = "".join(f"<li>{_e(when)}: {_e(text)}</li>" for key, when in (("start", "t = 0"), ("end", "t = T"))
+                        for text in bounds.get(key, []))
+        out.append("<p><b>Joints at a range limit</b> (tested: how far inside its limit each could be held with "
+                   "the box still held statically at its place):</p><ul class=\"limits\">" + items + "</ul>")
     return "\n".join(out)
 
 

@@ -139,3 +139,37 @@ def strength_ratio_limits(result: dict, threshold: float = 0.999) -> list[str]:
         where = " (both sides)" if which == {"right", "left"} else (f" ({next(iter(which))})" if which - {""} else "")
         out.append(f"{joint} {positive}/{negative} strength{where}")
     return out
+
+
+def range_bound_texts(result: dict) -> dict[str, list[str]]:
+    """``result.json``'s ``joints_at_range_bounds`` in words, by instant ("start", "end"): "spine_flexion at its
+    upper limit (63.5°): the objective's choice; the box could be held with it 13.7° inside (further in: strength:
+    spine extension needs 287 N·m, can give 286 N·m (100 %))" or "...: forced by the task (...)". Nothing for a
+    result written before the test existed."""
+    out: dict[str, list[str]] = {}
+    for instant, entries in (result.get("joints_at_range_bounds") or {}).items():
+        texts = []
+        for e in entries:
+            head = f"{e['joint']} at its {e['limit']} limit ({e['limit_deg']:.1f}°)"
+            room, why = e.get("room_deg"), _why_words(e.get("why") or "")
+            if e.get("forced") is None:
+                texts.append(f"{head}: not tested ({e.get('why') or 'no test'})")
+            elif e["forced"]:
+                held = f"at most {room:.1f}° inside it" if room and room > 0 else "not even 1° inside it"
+                texts.append(f"{head}: forced by the task (the box can be held {held}{why})")
+            else:
+                more = " or more" if e.get("room_is_lower_bound") else ""
+                texts.append(f"{head}: the objective's choice; the box could be held with it "
+                             f"{room:.1f}°{more} inside{why}")
+        out[instant] = texts
+    return out
+
+
+def _why_words(why: str) -> str:
+    """The diagnosis message as a trailing clause: " (then strength: ...)"; empty when there is none."""
+    if not why:
+        return ""
+    for prefix in ("the box is within reach, but no posture holds it there within every limit; the closest one "
+                   "(least violation) exceeds ",):
+        why = why.removeprefix(prefix)
+    return f" (further in: {why})"

@@ -1,0 +1,199 @@
+"""Static ends of a lift (liftpin.static_ends, issue 11): the joints at a range limit and whether the task forces
+them there; the least-static-effort end (``motion.end_posture``).
+
+The static test is checked on cases whose answer follows from the physics: a light box set on the 1 m table can
+be held with the spine well inside its flexion limit, a 900 N box cannot be held with the spine
+near upright; the room inside a limit shrinks as the box gets heavier; a margin wider than the
+range is refused; the words in the report and the README say which is which.
+"""
+
+from __future__ import annotations
+
+from types import SimpleNamespace
+
+import casadi as ca
+import numpy as np
+import pytest
+
+from liftpin.exceptions import LiftpinError
+from liftpin.problem.lift_problem import WEIGHT_SCALE_N, LiftProblem
+from liftpin.report.limits import range_bound_texts
+from liftpin.solve import _single_thread, predict, predict_posture
+from liftpin.static_ends import (
+    AT_BOUND_RAD,
+    LEAST_EFFORT_PULL,
+    StaticHold,
+    joints_at_bounds,
+    least_static_effort_end,
+    range_bounds,
+)
+from liftpin.subject import load_subject
+from liftpin.task import task_from_dict
+from tests.tasks import small_2d_lift, small_3d_lift
+
+
+def _joint(name: str, lower: float, upper: float) -> SimpleNamespace:
+    return SimpleNamespace(name=name, lower=lower, upper=upper)
+
+
+def test_joints_at_bounds_finds_limits_within_half_a_degree_and_skips_translations():
+    joints = [_joint("pelvis_tx", -1.0, 1.0), _joint("hip", -0.5, 2.0), _joint("knee", 0.0, 2.5),
+              _joint("spine", -0.4, 1.1)]
+    q = np.array([1.0, 2.0 - 0.9 * AT_BOUND_RAD, 1.0, -0.4 + 1.1 * AT_BOUND_RAD])
+    found = joints_at_bounds(q, joints)
+    assert [(e["joint"], e["limit"]) for e in found] == [("hip", "upper")]
+    assert found[0]["limit_deg"] == pytest.approx(np.degrees(2.0))
+    assert found[0]["angle_deg"] == pytest.approx(np.degrees(q[1]))
+
+
+def _end_hold(weight_N: float) -> tuple[StaticHold, int]:  # noqa: N803
+    """The static end of the 2D reference task (box on the 1 m table, 0.64 m ahead) holding ``weight_N``, seeded
+    by liftpin's own static end posture at 50 N."""
+    task = task_from_dict(small_2d_lift("range_bounds"))
+    prob = LiftProblem(task, load_subject("subject8"))
+    lay, fl = prob.layout, prob.flavour
+    with _single_thread():
+        q_end = predict_posture(prob, 1.0, 50.0)
+    x = np.zeros(lay.nx)
+    for i in range(lay.n_ctrl):
+        for j in range(fl.n):
+            x[lay.p_index(i, j)] = q_end[j]
+    x[lay.load_index] = weight_N / WEIGHT_SCALE_N
+    x[lay.t_index] = 1.5
+    return StaticHold.of_solution(prob, x, 1.0), fl.independent.index("spine_flexion")
+
+
+def test_light_box_is_held_off_the_spine_limit_and_a_heavy_one_is_not():
+    light, spine = _end_hold(50.0)
+    assert light.holds(spine, "upper", np.radians(20.0))[0]
+    heavy, _ = _end_hold(900.0)
+    ok, why = heavy.holds(spine, "upper", np.radians(50.0), explain=True)
+    assert not ok
+    assert "strength" in why or "balance" in why or "toe" in why, why
+    room_light, _ = light.room(spine, "upper")
+    room_heavy, why_heavy = heavy.room(spine, "upper")
+    assert room_light > room_heavy + np.radians(5.0)  # a heavier box leaves less room inside the limit
+    assert why_heavy  # something stops the spine further inside, and the diagnosis names it
+
+
+def test_margin_wider_than_the_range_is_refused():
+    hold, spine = _end_hold(50.0)
+    ok, why = hold.holds(spine, "upper", float(hold.hi[spine] - hold.lo[spine]) + 0.1)
+    assert not ok and "narrower" in why
+
+
+def test_range_bounds_of_a_posture_at_its_limit_and_the_words():
+    """A lift whose end posture has the spine exactly at its flexion limit: reported at the end, tested, and
+    (50 N on the table) the objective's choice with room inside."""
+    hold, spine = _end_hold(50.0)
+    prob = hold.prob
+    lay = prob.layout
+    x = np.zeros(lay.nx)
+    q = np.clip(hold.q_pred, hold.lo, hold.hi)
+    q[spine] = hold.hi[spine]
+    for i in range(lay.n_ctrl):
+        for j in range(prob.flavour.n):
+            x[lay.p_index(i, j)] = q[j]
+    x[lay.load_index] = 50.0 / WEIGHT_SCALE_N
+    x[lay.t_index] = 1.5
+    out = range_bounds(prob, x)
+    end = [e for e in out["end"] if e["joint"] == "spine_flexion"]
+    assert end and end[0]["limit"] == "upper" and end[0]["forced"] is False
+    assert end[0]["room_deg"] >= 5.0
+    texts = range_bound_texts({"joints_at_range_bounds": out})
+    assert any(t.startswith("spine_flexion at its upper limit") and "objective's choice" in t for t in texts["end"])
+    forced = {"joints_at_range_bounds": {"end": [{"joint": "elbow_flexion", "limit": "lower", "limit_deg": 0.0,
+                                                  "angle_deg": 0.0, "room_deg": 0.0, "forced": True,
+                                                  "why": "out of reach: with every joint ..."}]}}
+    assert "forced by the task" in range_bound_texts(forced)["end"][0]
+
+
+# --- motion.end_posture = "least_static_effort" ------------------------------------------------------------------
+HELD_END = {"box_x_m": 0.35, "box_bottom_z_m": 1.03}
+
+
+def _held_15kg(model: str = "sagittal10", **motion) -> dict:
+    """A coarse version of pipelines/lift15kg_held_2d.toml (15 kg from the floor, held at the end, no table)."""
+    data = small_3d_lift("held") if model == "full40" else small_2d_lift("held")
+    data["study"]["model"] = model
+    data["end"], data["table"] = dict(HELD_END), {"kind": "none"}
+    data["objective"] = {"kind": "min_effort", "effort": "strength"}
+    data["motion"] = {"box_weight_N": 147.15, "lift_time_bounds_s": [0.5, 3.0], **motion}
+    return data
+
+
+@pytest.mark.parametrize(("change", "needs"), [
+    ({"table": {"edge_x_m": 0.625, "height_m": 1.0}, "end": {"box_x_m": 0.64, "box_bottom_z_m": 1.0}},
+     "table.kind = 'none'"),
+    ({"objective": {"kind": "max_weight"}, "motion": {"end_posture": "least_static_effort"}},
+     "objective.kind = 'min_effort'"),
+    ({"motion": {"box_weight_N": 147.15, "end_posture": "least_static_effort", "hold_end_s": 2.0}},
+     "motion.hold_end_s = 0"),
+])
+def test_least_static_effort_end_is_refused_where_it_does_not_apply(change: dict, needs: str) -> None:
+    data = _held_15kg(end_posture="least_static_effort")
+    data.update(change)
+    with pytest.raises(LiftpinError) as err:
+        task_from_dict(data)
+    text = str(err.value)
+    assert "motion.end_posture" in text and "least_static_effort" in text and needs in text, text
+
+
+def test_end_posture_is_typed() -> None:
+    with pytest.raises(LiftpinError, match="end_posture"):
+        task_from_dict(_held_15kg(end_posture="upright"))
+
+
+def test_least_static_effort_end_agrees_with_the_posture_prediction_from_another_seed() -> None:
+    """Two searches for the same static optimum: predict_posture (its own seeds) and least_static_effort_end
+    from a stooped end posture. Same posture to 0.01 rad, and it satisfies every end row."""
+    task = task_from_dict(_held_15kg(end_posture="least_static_effort"))
+    prob = LiftProblem(task, load_subject("subject8"))
+    lay, fl = prob.layout, prob.flavour
+    with _single_thread():
+        q_ref = predict_posture(prob, 1.0, 147.15)
+    stoop = {"spine_flexion": 0.9, "hip_flexion": 0.8, "knee_flexion": 0.1, "shoulder_flexion": 0.6,
+             "elbow_flexion": 0.3}
+    x0 = np.zeros(lay.nx)
+    for j, name in enumerate(fl.independent):
+        x0[lay.p_index(lay.n_ctrl - 1, j)] = stoop.get(name, 0.0)
+    x0[lay.load_index] = 147.15 / WEIGHT_SCALE_N
+    x0[lay.t_index] = 1.5
+    q = least_static_effort_end(prob, x0)
+    assert np.max(np.abs(q - q_ref)) < 0.01, np.degrees(q - q_ref)
+
+
+def test_least_static_effort_end_in_3d_holds_the_box_within_every_row() -> None:
+    """3D: from the standing posture, a static end that holds the box at its place (x, z; y = 0), inside every
+    node row of t = T with the margins, and left-right symmetric within the task's 0.1 rad."""
+    task = task_from_dict(_held_15kg("full40", end_posture="least_static_effort"))
+    prob = LiftProblem(task, load_subject("subject8"))
+    lay, fl = prob.layout, prob.flavour
+    x0 = np.zeros(lay.nx)
+    x0[lay.load_index] = 147.15 / 2 / WEIGHT_SCALE_N
+    x0[lay.t_index] = 1.5
+    q = least_static_effort_end(prob, x0)
+    hold = StaticHold(prob, 1.0, np.array([147.15 / 2] * 2), q, np.zeros(fl.n_channels), margins=True,
+                      pull=LEAST_EFFORT_PULL, pull_to=np.zeros(fl.n))
+    ok, w = hold.solve(lo=q, hi=q)  # the posture held fixed, the ground-reaction split free: feasible
+    assert ok and np.max(np.abs(w[:fl.n] - q)) < 1e-9
+    g = np.array(ca.Function("g", [hold.w], [hold.g])(w)).ravel()
+    assert np.all(g >= hold.lbg - 1e-6) and np.all(g <= hold.ubg + 1e-6)
+    centre = np.array(ca.Function("c", [hold.q], [fl.params.bind(fl.box_centre_of(fl.q_full(hold.q)))])(q)).ravel()
+    assert centre[0] == pytest.approx(HELD_END["box_x_m"], abs=1e-6)
+    assert centre[1] == pytest.approx(0.0, abs=1e-6)
+
+
+def test_a_15kg_lift_with_the_least_static_effort_end_ends_on_it_off_every_limit() -> None:
+    """The coarse 15 kg held lift: trusted, its end is the fixed least-static-effort posture, no joint there at a
+    range limit (the free end of the same lift ends with the spine on its limit: README kinematics block)."""
+    task = task_from_dict(_held_15kg(end_posture="least_static_effort"))
+    sol = predict(task, progress=False)
+    assert sol.success, sol.reason()
+    q_end = sol.sample(np.array([1.0]))["q"][0]
+    prob = LiftProblem(task, load_subject("subject8"))
+    idx = [sol.joint_names.index(n) for n in prob.flavour.independent]
+    with _single_thread():
+        q_ref = predict_posture(prob, 1.0, 147.15)
+    assert np.max(np.abs(q_end[idx] - q_ref)) < 0.01
+    assert sol.range_bounds["end"] == [], sol.range_bounds["end"]
