@@ -46,7 +46,8 @@ def run(hold: float) -> dict:
     names = sol.joint_names
     angles = {n: float(np.degrees(end[names.index(n)])) for n in JOINTS}
     verdict = {True: "forced", False: "choice", None: "untested"}
-    bound = [f"{e['joint']} {e['angle_deg']:.0f}° ({verdict[e['forced']]}, {e['room_deg']:.0f}° of room)"
+    bound = [f"{e['joint']} {e['angle_deg']:.0f}° ({verdict[e['forced']]}, {e['room_deg']:.0f}°"
+             f"{'+' if e.get('room_is_lower_bound') else ''} of room)"
              if e.get("room_deg") is not None else f"{e['joint']} {e['angle_deg']:.0f}°"
              for e in sol.range_bounds.get("end", [])]
     return {"hold": hold, "trusted": sol.success, "objective": sol.objective, "T": sol.lift_time_s,

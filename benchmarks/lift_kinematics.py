@@ -82,10 +82,16 @@ def _spine_limit(model_name: str, subject: str) -> float:
 
 def _at_bounds(result: dict, instant: str) -> list[str]:
     """The joints at a range limit at ``instant`` ("start"/"end") from result.json (liftpin.static_ends), each
-    with "forced" (by the task: the box cannot be held with it 5° inside) or "choice" (of the objective)."""
+    with "forced" (by the task: the box cannot be held with it 5° inside) or "choice" (of the objective) and its
+    room: how far inside the limit the box could still be held ("30°+": at least the 30° searched)."""
     verdict = {True: "forced", False: "choice", None: "untested"}
-    return [f"{e['joint']} {e['angle_deg']:.0f}° ({verdict[e['forced']]})"
-            for e in (result.get("joints_at_range_bounds") or {}).get(instant, [])]
+    out = []
+    for e in (result.get("joints_at_range_bounds") or {}).get(instant, []):
+        room = ""
+        if e.get("room_deg") is not None:
+            room = f", {e['room_deg']:.0f}°{'+' if e.get('room_is_lower_bound') else ''} of room"
+        out.append(f"{e['joint']} {e['angle_deg']:.0f}° ({verdict[e['forced']]}{room})")
+    return out
 
 
 def rows_of(folder: Path) -> list[list[str]]:
