@@ -32,8 +32,7 @@ AT_BOUND_RAD = np.radians(0.5)  # a joint this close to a limit is "at" it (the 
 FORCED_MARGIN_RAD = np.radians(5.0)  # a joint that cannot be held this far inside its limit is forced there
 RESOLUTION_RAD = np.radians(1.0)  # of the room inside the limit (bisection)
 ROOM_CAP_RAD = np.radians(30.0)  # the room is searched up to this far inside the limit ("at least 30°")
-# a static posture not found within 150 iterations counts as not found (the checks are many small solves)
-OPTS = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes", "ipopt.max_iter": 150}
+OPTS = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes"}
 EDGE = ("a posture within the diagnosis's tolerance exists (0.1 % of a strength, 0.1 mm), none strictly "
         "inside every limit")
 PULL_WEIGHT = 1e-2  # static effort + this x |q - q_predicted|^2 [1/rad^2]: the posture nearest the prediction
@@ -61,12 +60,13 @@ class StaticHold:
     box at its place (``margins``: the node margins of :meth:`LiftProblem.bounds_at`, as the lift's own nodes
     have them), the 3D symmetry rows, and the static effort plus ``pull`` × |q − ``pull_to``|² [1/rad²] as the
     objective. ``loads`` [N] are the hand loads; ``q_seed``/``u_seed`` the starting point; ``lo``/``hi`` [rad]
-    the joint ranges (default: the problem's bounds at that instant, fixed postures included).
+    the joint ranges (default: the problem's bounds at that instant, fixed postures included); ``max_iter`` IPOPT's
+    iteration limit (a posture not found within it counts as not found).
     :meth:`of_solution` builds the one of a solved lift."""
 
     def __init__(self, prob, s: float, loads: np.ndarray, q_seed: np.ndarray, u_seed: np.ndarray, *,
                  pull: float = PULL_WEIGHT, pull_to: np.ndarray | None = None, margins: bool = False,
-                 lo: np.ndarray | None = None, hi: np.ndarray | None = None) -> None:
+                 lo: np.ndarray | None = None, hi: np.ndarray | None = None, max_iter: int = 150) -> None:
         fl, task = prob.flavour, prob.task
         self.prob, self.s, self.n = prob, s, fl.n
         n = fl.n
@@ -105,7 +105,8 @@ class StaticHold:
         self.lo, self.hi = np.asarray(lo, dtype=float), np.asarray(hi, dtype=float)
         target = self.q_pred if pull_to is None else np.asarray(pull_to, dtype=float)
         f = o + pull * ca.sumsqr(q - ca.DM(target))
-        self.solver = ca.nlpsol("static_hold", "ipopt", {"x": self.w, "f": f, "g": self.g}, OPTS)
+        self.solver = ca.nlpsol("static_hold", "ipopt", {"x": self.w, "f": f, "g": self.g},
+                                dict(OPTS, **{"ipopt.max_iter": max_iter}))
 
     @classmethod
     def of_solution(cls, prob, x: np.ndarray, s: float) -> StaticHold:
@@ -194,9 +195,9 @@ def range_bounds(prob, x: np.ndarray, margin: float = FORCED_MARGIN_RAD) -> dict
     """Joints at a range limit at the start (``"start"``) and at the end (``"end"``) of the lift ``x`` of
     ``prob`` (:func:`joints_at_bounds`), each with ``room_deg`` (how far inside that limit a static posture still
     holds the box, to :data:`RESOLUTION_RAD`; ``room_is_lower_bound`` when nothing stopped it within
-    :data:`ROOM_CAP_RAD` or the joint's range), ``forced`` (True: less room
-    than ``margin`` [rad]; None: an eliminated joint, not tested) and ``why`` (what stops it further inside: the
-    binding constraints in words in 2D). See the module docstring."""
+    :data:`ROOM_CAP_RAD` or the joint's range), ``forced`` (True: less room than ``margin`` [rad]; None: an
+    eliminated joint, not tested) and ``why`` (what stops it further inside: the binding constraints in words in
+    2D). See the module docstring. The checks are many small solves of 150 IPOPT iterations at most."""
     fl = prob.flavour
     joints = {j.name: j for j in prob.loaded.skeleton.joints}
     names = list(prob.loaded.model.names[1:])
@@ -233,7 +234,7 @@ def least_static_effort_end(prob, x0: np.ndarray) -> np.ndarray:
     n, c = fl.n, fl.n_channels
     z = np.asarray(prob.node_inputs(x0, np.array([1.0]))).ravel()
     hold = StaticHold(prob, 1.0, z[3 * n + c:3 * n + c + fl.n_loads], z[:n], z[3 * n:3 * n + c],
-                      pull=LEAST_EFFORT_PULL, pull_to=np.zeros(n), margins=True)
+                      pull=LEAST_EFFORT_PULL, pull_to=np.zeros(n), margins=True, max_iter=1000)
     ok, w = hold.solve()
     if not ok:
         raise LiftpinError("motion.end_posture = 'least_static_effort': no static posture holding the box at its "
