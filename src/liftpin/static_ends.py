@@ -109,13 +109,11 @@ class StaticHold:
                                 dict(OPTS, **{"ipopt.max_iter": max_iter}))
 
     @classmethod
-    def of_solution(cls, prob, x: np.ndarray, s: float) -> StaticHold:
-        """The static problem at ``s`` of the lift ``x``: its hand loads, seeded by (and pulled towards) its
-        posture there."""
-        fl = prob.flavour
-        n, c = fl.n, fl.n_channels
-        z = np.asarray(prob.node_inputs(x, np.array([s]))).ravel()
-        return cls(prob, s, z[3 * n + c:3 * n + c + fl.n_loads], z[:n], z[3 * n:3 * n + c])
+    def of_solution(cls, prob, x: np.ndarray, s: float, **options) -> StaticHold:
+        """The static problem at ``s`` of the lift ``x``: its hand loads, seeded by its posture and ground-reaction
+        split there (``options``: those of the constructor; by default pulled towards that posture)."""
+        q, _, _, u, loads, _, _ = prob.flavour.split(np.asarray(prob.node_inputs(x, np.array([s]))).ravel())
+        return cls(prob, s, loads, q, u, **options)
 
     def solve(self, lo: np.ndarray | None = None, hi: np.ndarray | None = None) -> tuple[bool, np.ndarray]:
         """Solve from the seed (clipped into ``lo``/``hi``, default the problem's ranges): success and the
@@ -230,11 +228,9 @@ def least_static_effort_end(prob, x0: np.ndarray) -> np.ndarray:
     finds none from there."""
     from liftpin.exceptions import LiftpinError
 
-    fl = prob.flavour
-    n, c = fl.n, fl.n_channels
-    z = np.asarray(prob.node_inputs(x0, np.array([1.0]))).ravel()
-    hold = StaticHold(prob, 1.0, z[3 * n + c:3 * n + c + fl.n_loads], z[:n], z[3 * n:3 * n + c],
-                      pull=LEAST_EFFORT_PULL, pull_to=np.zeros(n), margins=True, max_iter=1000)
+    n = prob.flavour.n
+    hold = StaticHold.of_solution(prob, x0, 1.0, pull=LEAST_EFFORT_PULL, pull_to=np.zeros(n), margins=True,
+                                  max_iter=1000)
     ok, w = hold.solve()
     if not ok:
         raise LiftpinError("motion.end_posture = 'least_static_effort': no static posture holding the box at its "

@@ -166,10 +166,9 @@ def range_bound_texts(result: dict) -> dict[str, list[str]]:
 
 
 def _why_words(why: str) -> str:
-    """The diagnosis message as a trailing clause: " (then strength: ...)"; empty when there is none."""
+    """The diagnosis message as a trailing clause, " (further in: strength: ...)"; empty when there is none."""
     if not why:
         return ""
-    for prefix in ("the box is within reach, but no posture holds it there within every limit; the closest one "
-                   "(least violation) exceeds ",):
-        why = why.removeprefix(prefix)
+    why = why.removeprefix("the box is within reach, but no posture holds it there within every limit; the closest "
+                           "one (least violation) exceeds ")
     return f" (further in: {why})"
