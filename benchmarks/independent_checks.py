@@ -10,8 +10,9 @@ For each of ``export/subject8_2d`` and ``export/subject8_3d`` (skipped with a li
    is re-derived by numeric RNEA (the sole wrench that zeroes the three floating-base generalized forces, with
    the box load ``(W/g)(g − a_grip)`` at the box centre), as ``tests/test_toes.py`` does. In 3D the two feet
    share the load, so the split cannot be re-derived; the per-foot GRF/COP columns of ``trajectories.csv`` are
-   used with each foot's Pinocchio ``mtp_r``/``mtp_l`` frame, the distance ahead of it along the foot's own x
-   axis (its ``sole`` frame: the foot may turn within its ±2 mm band), and their sum is checked against the
+   used with each foot's Pinocchio ``mtp_r``/``mtp_l`` frame, the distance ahead of it on the floor square to
+   the MTP axis (its ``sole`` frame's y axis: the foot may turn within its ±2 mm band), so that Fz times that
+   distance is the moment of the vertical load about the toe joint's axis, and their sum is checked against the
    motion (the six floating-base generalized forces of RNEA with those wrenches and the box load must vanish).
 2. **Box against body capsules**: the exact signed distance between the box rectangle (sagittal x–z) and each
    capsule axis (toe tip, shank ankle→knee, knee, thigh knee→hip, trunk hip→head frame, head), minus its radius
@@ -153,6 +154,15 @@ def toe_torque_Nm(fz_N: float, x_cop_m: float, x_mtp_m: float) -> float:  # noqa
     """Toe torque [N·m] the floor needs, ``Fz·max(0, x_cop − x_mtp)``: the moment about the ball of the foot
     (world x [m]) of the normal force Fz [N] at the centre of pressure ahead of it."""
     return fz_N * max(0.0, x_cop_m - x_mtp_m)
+
+
+def ahead_of_mtp_m(cop_xy: np.ndarray, mtp_xy: np.ndarray, mtp_axis: np.ndarray) -> float:
+    """Signed offset [m] of the centre of pressure ahead of the MTP axis, ``(cop − mtp)·(e_mtp × ẑ)``: the
+    floor direction square to the toe joint's axis ``e_mtp`` (a unit vector in world axes: the sole frame's y
+    axis), so that ``Fz × offset`` is the moment of the floor's vertical load about that axis. ``cop_xy``,
+    ``mtp_xy``: floor positions [m] (world x, y)."""
+    u = np.array([mtp_axis[1], -mtp_axis[0]])  # (e_mtp × ẑ)_xy
+    return float((np.asarray(cop_xy) - np.asarray(mtp_xy)) @ u)
 
 
 # --- Pinocchio -------------------------------------------------------------------------------------------------
@@ -324,7 +334,7 @@ def check_case(folder: Path) -> list[Row]:
         for s in sides:
             fz, x_cop, y_cop = ground[s]
             # distances along the foot's own axes (3D: the sole frame's x and y, the foot may turn or tilt within
-            # its ±2 mm band; 2D: world x): the moment of Fz about the MTP axis is Fz·(cop − mtp)·e_x
+            # its ±2 mm band; 2D: world x)
             axes = data.oMf[model.getFrameId(f"sole{s}")].rotation if spatial else np.eye(3)
             cop = np.array([x_cop, y_cop, 0.0])
 
@@ -332,7 +342,8 @@ def check_case(folder: Path) -> list[Row]:
                 d = cop - point
                 return float(d[:2] @ axes[:2, axis])  # the COP's offset from ``point`` on the floor, foot axes
 
-            x_rel_mtp = along(frame(f"mtp{s}"), 0)
+            # the moment of Fz about the MTP axis (the sole frame's y axis): offset square to it on the floor
+            x_rel_mtp = ahead_of_mtp_m(cop[:2], frame(f"mtp{s}")[:2], axes[:, 1])
             toe_need[s][k] = toe_torque_Nm(fz, x_rel_mtp, 0.0)
             ahead[s][k] = x_rel_mtp > 0
             margins = {"heel": along(frame(f"heel{s}"), 0), "toe tip": -along(frame(f"toe{s}"), 0)}

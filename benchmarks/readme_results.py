@@ -30,10 +30,11 @@ EQUALITIES = ("static_start", "static_end", "box_start", "box_end")
 def _toe_check(folder: Path, result: dict) -> str:
     """Independent of liftpin's problem code: the toe torque each contact needs, Fz·max(0, x_cop − x_mtp), with
     the ball of the foot placed by numeric Pinocchio kinematics of the ``q_`` columns, against the toe strength.
-    In 3D the distance ahead of the ball is taken along the foot's own x axis (its sole frame: the foot may turn
-    within its ±2 mm band, and the MTP axis turns with it), as ``independent_checks.py`` does."""
+    In 3D the distance ahead of the ball is taken on the floor square to the MTP axis (its sole frame's y axis:
+    the foot may turn within its ±2 mm band, and the MTP axis turns with it), as ``independent_checks.py`` does."""
     import pinocchio as pin
 
+    from independent_checks import ahead_of_mtp_m
     from liftpin.model import load_model
     from liftpin.strength import mtp_flexor_strength
     from liftpin.subject import load_subject
@@ -58,9 +59,9 @@ def _toe_check(folder: Path, result: dict) -> str:
         for side in sides:
             pre, suffix = (f"{side}_", f"_{side}") if side else ("", "")
             mtp = data.oMf[model.getFrameId(f"mtp{suffix}")].translation[:2]
-            axis = data.oMf[model.getFrameId(f"sole{suffix}")].rotation[:2, 0] if side else np.array([1.0, 0.0])
+            axis = data.oMf[model.getFrameId(f"sole{suffix}")].rotation[:, 1] if side else np.array([0.0, 1.0, 0.0])
             cop = np.array([table[f"cop_{pre}x_m"].iloc[k], table[f"cop_{pre}y_m"].iloc[k] if side else 0.0])
-            lever = max(0.0, float((cop - mtp) @ axis))
+            lever = max(0.0, ahead_of_mtp_m(cop, mtp, axis))
             need[side] = max(need[side], table[f"grf_{pre}z_N"].iloc[k] * lever)
     text = ", ".join(f"{v:.2f} N·m" + (f" ({s})" if s else "") for s, v in need.items())
     return (f"- toes (numeric Pinocchio on trajectories.csv): torque needed ahead of the ball of the foot at most "

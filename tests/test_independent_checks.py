@@ -10,6 +10,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "benchmarks"))  # the script imports its sibling readme_blocks
@@ -85,3 +87,40 @@ def test_committed_2d_result_reproduces_its_ground_reaction() -> None:
     assert 0.95 * limit <= worst <= limit + 1e-3
     ground = rows["re-derived ground reaction against the csv"].worst
     assert float(ground.split()[1]) < 5e-3
+
+
+@settings(max_examples=200, deadline=None)
+@given(roll=st.floats(-0.05, 0.05), pitch=st.floats(-0.05, 0.05), yaw=st.floats(-0.3, 0.3),
+       dx=st.floats(-0.1, 0.25), dy=st.floats(-0.05, 0.05), fz=st.floats(10.0, 1500.0))
+def test_the_toe_row_and_the_check_measure_one_moment(roll, pitch, yaw, dx, dy, fz) -> None:
+    """liftpin's toe row (``contact.toe_moment``, from the wrench about the sole point) and the independent
+    check (``ahead_of_mtp_m`` on the COP and the MTP frame) give the same toe moment for a foot turned and tilted,
+    and both equal the moment of the vertical load about the MTP axis by the cross product."""
+    import casadi as ca
+    import pinocchio as pin
+
+    from liftpin.problem.constraints.contact import toe_moment
+    from liftpin.problem.flavour import Contact
+
+    rot = pin.rpy.rpyToMatrix(roll, pitch, yaw)
+    p, mtp_dx = np.array([0.1, -0.09, 0.001]), 0.125
+    cop = p + np.array([dx, dy, 0.0])  # on the sole point's plane
+    force = np.array([0.0, 0.0, fz])
+    moment = np.cross(cop - p, force)  # about the sole point, world axes
+    contact = Contact("r", ca.DM(np.r_[force, moment]), ca.DM(p), -0.066, 0.2, 0.05, False, mtp_dx, 9.03,
+                      axes=ca.DM(rot))
+    row = float(toe_moment(contact, fz, moment[0], moment[1]))
+    mtp = p + mtp_dx * rot[:, 0]
+    check = fz * ic.ahead_of_mtp_m(cop[:2], mtp[:2], rot[:, 1])
+    about_axis = float(np.cross(cop - mtp, force) @ -rot[:, 1])  # toes flex about -y: a COP ahead is positive
+    assert row == pytest.approx(check, rel=1e-9, abs=1e-9)
+    assert row == pytest.approx(about_axis, rel=1e-9, abs=1e-9)
+
+
+def test_the_offset_ahead_of_a_turned_mtp_axis() -> None:
+    """A foot turned 0.3 rad about the vertical, COP 1 cm ahead of the ball in world x: the offset square to
+    the MTP axis is 1 cm × cos 0.3; behind the ball it is negative."""
+    axis = np.array([-np.sin(0.3), np.cos(0.3), 0.0])
+    assert ic.ahead_of_mtp_m(np.array([0.135, 0.0]), np.array([0.125, 0.0]), axis) == pytest.approx(
+        0.01 * np.cos(0.3), rel=1e-12)
+    assert ic.ahead_of_mtp_m(np.array([0.115, 0.0]), np.array([0.125, 0.0]), axis) < 0

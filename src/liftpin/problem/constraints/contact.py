@@ -11,21 +11,25 @@ frame).
 
 Toes (issue 11 item 1): the floor's load ahead of the ball of the foot is carried by the toes, so its moment
 about the MTP axis is within the toes' flexor strength (``Contact.toe_strength_Nm``; Goldmann & Brüggemann 2012,
-see :func:`liftpin.strength.mtp_flexor_strength`): ``Fz·(x_cop − x_mtp) ≤ τ_mtp,max``, i.e. with the moment
-``My`` about the sole point (``Fz·(x_cop − x_sole) = −My``) the row ``τ_mtp,max + My + (x_mtp − x_sole)·Fz ≥ 0``,
-linear in the wrench. Since ``τ_mtp,max > 0`` it is the same as ``Fz·max(0, x_cop − x_mtp) ≤ τ_mtp,max`` (a centre
-of pressure behind the ball needs no toe torque). Block ``toe_strength``, one entry per contact (``feet`` in 2D,
-``r``/``l`` in 3D), in N·m over body weight [m]; held ``TOE_MARGIN`` inside the strength at the nodes and checked
-against the strength itself between them.
+see :func:`liftpin.strength.mtp_flexor_strength`): ``Fz·(x_cop − x_mtp) ≤ τ_mtp,max``, with ``x`` along the floor
+square to the MTP axis (:func:`toe_moment_terms`; 2D: with the moment ``My`` about the sole point the row is
+``τ_mtp,max + My + (x_mtp − x_sole)·Fz ≥ 0``), linear in the wrench. Since ``τ_mtp,max > 0`` it is the same as
+``Fz·max(0, x_cop − x_mtp) ≤ τ_mtp,max`` (a centre of pressure behind the ball needs no toe torque). Block
+``toe_strength``, one entry per contact (``feet`` in 2D, ``r``/``l`` in 3D), in N·m over body weight [m]; held
+``TOE_MARGIN`` inside the strength at the nodes and checked against the strength itself between them.
 """
 
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import casadi as ca
 
 from liftpin.problem.blocks import INF, Block
+
+if TYPE_CHECKING:
+    from liftpin.problem.flavour import Contact
 
 FREE_MOMENT_ARM_M = 0.03
 CHECK_TOL = 1e-6  # forces / body weight; COP rows: (margin [m]) x (Fz / body weight), about 1 µm
@@ -35,6 +39,31 @@ CHECK_TOL = 1e-6  # forces / body weight; COP rows: (margin [m]) x (Fz / body we
 # the nodes of the 2D reference
 TOE_MARGIN = 1e-6
 TOE_CHECK_TOL = 1e-9
+
+
+def toe_moment_terms(c: Contact, fz: ca.SX, mx: ca.SX, my: ca.SX) -> tuple[ca.SX, ca.SX]:
+    """The two terms of the floor's toe moment ``Fz·(x_cop − x_mtp) = ahead − ball`` for contact ``c`` [N·m, or
+    N·m over body weight with a wrench over body weight]: ``ahead = Fz·(cop − p)·u`` and ``ball =
+    Fz·(mtp − p)·u``, with ``u = e_mtp × ẑ`` the floor direction square to the MTP axis ``e_mtp`` (the sole
+    frame's y axis; world x for the planar contact), so that ``ahead − ball`` is the moment of the vertical load
+    about that axis, positive when the centre of pressure is ahead of it.
+
+    From the wrench about the sole point ``p`` (world axes, COP on the sole point's plane):
+    ``Fz·(cop − p)_xy = (−My, Mx)``, and the ball of the foot is ``p + mtp_dx·e_x`` (sole frame x axis), so
+    ``ahead = u·(−My, Mx)`` and ``ball = mtp_dx·Fz·(e_x·u)`` with ``u = (R11, −R01)`` and
+    ``e_x·u = R00·R11 − R10·R01``. This is the definition ``benchmarks/independent_checks.py`` checks, with the
+    COP and the MTP frame placed by numeric Pinocchio; it is exact for a foot turned or tilted within its band.
+    """
+    if c.axes is None:
+        return -my, c.mtp_dx * fz
+    r = c.axes
+    return r[1, 1] * (-my) - r[0, 1] * mx, c.mtp_dx * fz * (r[0, 0] * r[1, 1] - r[1, 0] * r[0, 1])
+
+
+def toe_moment(c: Contact, fz: ca.SX, mx: ca.SX, my: ca.SX) -> ca.SX:
+    """The floor's toe moment ``Fz·(x_cop − x_mtp)`` about the MTP axis of ``c`` (:func:`toe_moment_terms`)."""
+    ahead, ball = toe_moment_terms(c, fz, mx, my)
+    return ahead - ball
 
 
 def blocks(m, nq) -> list[Block]:
@@ -57,7 +86,8 @@ def blocks(m, nq) -> list[Block]:
         cop += [fz_dx - c.heel_dx * fz, c.toe_dx * fz - fz_dx]
         names["cop"] += [f"{pre}heel", f"{pre}toe"]
         # toe-flexor torque left over: τ_mtp,max - Fz·(x_cop - x_mtp), over body weight [m]
-        toes.append(c.toe_strength_Nm / bw - fz_dx + c.mtp_dx * fz)
+        ahead, ball = toe_moment_terms(c, fz, mx, my)
+        toes.append(c.toe_strength_Nm / bw - ahead + ball)
         names["toes"].append(c.label or "feet")
         if c.planar:
             friction += [fx - feet.friction * fz, -fx - feet.friction * fz]
