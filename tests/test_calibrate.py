@@ -49,6 +49,18 @@ def test_root_find_refuses_a_target_outside_the_bracket() -> None:
         find_root(weight_of, 500.0, (-2.0, 2.0))
 
 
+@pytest.mark.parametrize(("bracket", "target", "words"), [
+    ((1.0, 3.0), 500.0, "cannot lift the measured weight even with the strongest"),  # z = 3: liftpin's upper end
+    ((-3.0, 1.0), 10.0, "lifts more than the measured weight even with the weakest"),
+])
+def test_root_find_says_when_no_z_in_range_can_reach_the_target(bracket, target, words) -> None:
+    weight_of, _ = _stand_in(lambda z: 200.0 + 40.0 * z)
+    with pytest.raises(LiftpinError, match=rf"outside .*no z-score within liftpin's range -3 \.\. 3 reaches it: the "
+                                           rf"model {words} strength it allows") as err:
+        find_root(weight_of, target, bracket)
+    assert "widen" not in str(err.value)
+
+
 def test_root_find_refuses_a_weight_that_falls_with_strength() -> None:
     weight_of, _ = _stand_in(lambda z: 200.0 - 40.0 * z)
     with pytest.raises(LiftpinError, match="does not rise with the strength z-score"):

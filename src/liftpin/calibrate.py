@@ -108,8 +108,16 @@ def find_root(weight_of: Callable[[float], Evaluation], target_N: float, bracket
         if abs(f) <= tolerance_N:
             return RootResult(e.z, e.weight_N, evals, True, f"a bracket end is within {tolerance_N} N")
     if f_lo > 0 or f_hi < 0:
+        stuck = (f_hi < 0 and hi >= Z_RANGE[1]) or (f_lo > 0 and lo <= Z_RANGE[0])
+        if stuck:
+            what = ("cannot lift the measured weight even with the strongest" if f_hi < 0 else
+                    "lifts more than the measured weight even with the weakest")
+            advice = (f"no z-score within liftpin's range {Z_RANGE[0]:g} .. {Z_RANGE[1]:g} reaches it: the model "
+                      f"{what} strength it allows, so no calibration is possible")
+        else:
+            advice = f"widen --z-bracket (z-scores within {Z_RANGE[0]:g} .. {Z_RANGE[1]:g})"
         raise LiftpinError(f"the measured weight {target_N:.2f} N is outside the predictions at the bracket ends "
-                           f"({ends}): widen --z-bracket (z-scores within {Z_RANGE[0]:g} .. {Z_RANGE[1]:g})")
+                           f"({ends}): {advice}")
     side = 0  # which end was kept last (-1 low, +1 high): Illinois halves the stale end's value
     best = min(evals, key=lambda e: abs(e.weight_N - target_N))
     while len(evals) < max_evaluations:
