@@ -159,13 +159,19 @@ def test_3d_experimental_grf_constraints_hold(lift3d, tmp_path) -> None:
     assert sol2.success, sol2.reason()
     targets = grf_targets(constrained)
     times = np.array([s for s, _, _ in targets])
-    at, before = sol2.sample(times), sol.sample(times)
+    at = sol2.sample(times)
+    # the unconstrained GRFs as the targets see them: the 101-sample csv, linearly interpolated to the target
+    # instants (``times``: fractions of the lift, not on the csv's grid)
+    s_csv = table["time_s"] / table["time_s"].iloc[-1]
+    before = {s: np.interp(times, s_csv, table[f"grf_{s}_z_N"]) for s in ("r", "l")}
     for k, (_, right, left) in enumerate(targets):
         assert abs(at["wrench_r"][k, 2] - right) <= 40 + 1e-3
         assert abs(at["wrench_l"][k, 2] - left) <= 40 + 1e-3
-        # the right-left difference grew by at least 2 x (60 - 40) N, as the "measurement" asks
-        grew = (at["wrench_r"][k, 2] - at["wrench_l"][k, 2]) - (before["wrench_r"][k, 2] - before["wrench_l"][k, 2])
-        assert grew >= 2 * (60 - 40) - 1e-3
+        assert right - before["r"][k] == pytest.approx(60, abs=1e-3)  # the csv's 4 decimals
+        assert left - before["l"][k] == pytest.approx(-60, abs=1e-3)
+        # so the right-left difference grew by at least 2 x (60 - 40) N, as the "measurement" asks
+        grew = (at["wrench_r"][k, 2] - at["wrench_l"][k, 2]) - (before["r"][k] - before["l"][k])
+        assert grew >= 2 * (60 - 40) - 4e-3
 
 
 @pytest.mark.slow
