@@ -93,13 +93,13 @@ def test_committed_2d_result_reproduces_its_ground_reaction() -> None:
 @given(roll=st.floats(-0.05, 0.05), pitch=st.floats(-0.05, 0.05), yaw=st.floats(-0.3, 0.3),
        dx=st.floats(-0.1, 0.25), dy=st.floats(-0.05, 0.05), fz=st.floats(10.0, 1500.0))
 def test_the_toe_row_and_the_check_measure_one_moment(roll, pitch, yaw, dx, dy, fz) -> None:
-    """liftpin's toe row (``contact.toe_moment``, from the wrench about the sole point) and the independent
+    """liftpin's toe row (``contact.toe_moment_terms``, from the wrench about the sole point) and the independent
     check (``ahead_of_mtp_m`` on the COP and the MTP frame) give the same toe moment for a foot turned and tilted,
     and both equal the moment of the vertical load about the MTP axis by the cross product."""
     import casadi as ca
     import pinocchio as pin
 
-    from liftpin.problem.constraints.contact import toe_moment
+    from liftpin.problem.constraints.contact import toe_moment_terms
     from liftpin.problem.flavour import Contact
 
     rot = pin.rpy.rpyToMatrix(roll, pitch, yaw)
@@ -109,7 +109,8 @@ def test_the_toe_row_and_the_check_measure_one_moment(roll, pitch, yaw, dx, dy, 
     moment = np.cross(cop - p, force)  # about the sole point, world axes
     contact = Contact("r", ca.DM(np.r_[force, moment]), ca.DM(p), -0.066, 0.2, 0.05, False, mtp_dx, 9.03,
                       axes=ca.DM(rot))
-    row = float(toe_moment(contact, fz, moment[0], moment[1]))
+    ahead, ball = toe_moment_terms(contact, fz, moment[0], moment[1])
+    row = float(ahead - ball)
     mtp = p + mtp_dx * rot[:, 0]
     check = fz * ic.ahead_of_mtp_m(cop[:2], mtp[:2], rot[:, 1])
     about_axis = float(np.cross(cop - mtp, force) @ -rot[:, 1])  # toes flex about -y: a COP ahead is positive

@@ -60,12 +60,6 @@ def toe_moment_terms(c: Contact, fz: ca.SX, mx: ca.SX, my: ca.SX) -> tuple[ca.SX
     return r[1, 1] * (-my) - r[0, 1] * mx, c.mtp_dx * fz * (r[0, 0] * r[1, 1] - r[1, 0] * r[0, 1])
 
 
-def toe_moment(c: Contact, fz: ca.SX, mx: ca.SX, my: ca.SX) -> ca.SX:
-    """The floor's toe moment ``Fz·(x_cop − x_mtp)`` about the MTP axis of ``c`` (:func:`toe_moment_terms`)."""
-    ahead, ball = toe_moment_terms(c, fz, mx, my)
-    return ahead - ball
-
-
 def blocks(m, nq) -> list[Block]:
     bw = m.body_weight_N  # a subject parameter in the expressions; the bounds use the number
     feet = m.task.feet
