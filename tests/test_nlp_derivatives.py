@@ -17,8 +17,8 @@ BASE = {"start": {"box_x_m": 0.43, "box_bottom_z_m": 0.0254}, "end": {"box_x_m":
         "table": {"edge_x_m": 0.625, "height_m": 1.0}}
 
 
-def _problem(model: str, **solver) -> LiftProblem:
-    task = task_from_dict({"study": {"name": "d", "model": model}, **BASE,
+def _problem(model: str, motion: dict | None = None, **solver) -> LiftProblem:
+    task = task_from_dict({"study": {"name": "d", "model": model}, **BASE, "motion": motion or {},
                            "solver": {"n_nodes": 7, "n_control_points": 6, "progress": False, **solver}})
     return LiftProblem(task, reference_subject())
 
@@ -35,13 +35,13 @@ def _reference(prob: LiftProblem, names: list[str]):
     node rows in the order the built problem names them (``<node label>:<row name>``)."""
     lay = prob.layout
     x, p = ca.SX.sym("x", lay.nx), ca.SX.sym("p", 2)
-    a, b, e = prob.node_maps()
+    a, b, e, weights, _, _, labels = prob.all_nodes()  # the lift's nodes, then the standing-up phase's
     z_all = ca.mtimes(ca.DM(a.toarray()), x) + ca.DM(b) + ca.mtimes(ca.DM(e.toarray()), p)
     nz = prob.flavour.nz
-    node_of = {label: k for k, label in enumerate(prob.node_labels)}
+    node_of = {label: k for k, label in enumerate(labels)}
     row_of = {name: r for r, name in enumerate(prob.node_names)}
-    outs = [prob.node_function(z_all[k * nz:(k + 1) * nz]) for k in range(len(prob.weights))]
-    f = sum(prob.weights[k] * o_k for k, (_, o_k) in enumerate(outs))
+    outs = [prob.node_function(z_all[k * nz:(k + 1) * nz]) for k in range(len(weights))]
+    f = sum(weights[k] * o_k for k, (_, o_k) in enumerate(outs))
     gs = []
     for name in names:
         label, _, row = name.partition(":")
@@ -55,11 +55,13 @@ def _reference(prob: LiftProblem, names: list[str]):
     return ca.Function("ref", [x, p, lam_f, lam_g], [f, ca.gradient(f, x), g, ca.jacobian(g, x), hess])
 
 
-@pytest.mark.parametrize("model", ["sagittal5", "sagittal10",
-                                   pytest.param("full40", marks=pytest.mark.slow)])  # full40: 80 s
-def test_assembled_derivatives_equal_casadi_own(model: str, rng) -> None:
-    """Also with constraint-only nodes that hold some blocks only (each constraint on its own grid)."""
-    prob = _problem(model)
+@pytest.mark.parametrize(("model", "motion"), [("sagittal5", {}), ("sagittal10", {}),
+                                               ("sagittal10", {"stand_up": True}),
+                                               pytest.param("full40", {}, marks=pytest.mark.slow)])  # full40: 80 s
+def test_assembled_derivatives_equal_casadi_own(model: str, motion: dict, rng) -> None:
+    """Also with constraint-only nodes that hold some blocks only (each constraint on its own grid), and with the
+    standing-up phase's nodes and rows (motion.stand_up)."""
+    prob = _problem(model, motion)
     blocks = sorted({b.name for b in prob.blocks})
     prob.set_constraint_times({0.23: {blocks[0]}, 0.61: set(blocks[1:3])})
     assert prob.row_mask()[:, np.searchsorted(prob.node_s, 0.23)].sum() < len(prob.node_names)

@@ -16,6 +16,9 @@ Columns of ``trajectories.csv`` (one row per time sample, 101 samples over the l
 - ``l5s1_moment_Nm`` (flexion +), ``l5s1_compression_N``, ``l5s1_shear_N``, ``l5s1_static_compression_N``;
   3D also ``l5s1_lateral_shear_N`` (trunk frame at the lumbar joint).
 
+``stand_up.csv`` (``motion.stand_up`` only): the same columns without the box's (it rests on the table), over
+the standing up after the set-down, 101 samples, ``time_s`` from T to T + T_up.
+
 Frames: x forward from the ankle joint centres, y left, z up from the floor (URDF/Pinocchio convention). Sides
 ``r``/``l``.
 """
@@ -158,6 +161,7 @@ def result_dict(sol: Solution, task: LiftTask) -> dict[str, object]:
         "ergonomics": ergonomic_outputs(sol),
         "experiment_rms_deg": rms_errors_deg(sol, task),
         "joints_at_range_bounds": sol.range_bounds,
+        "stand_up": sol.stand_up,
     }
     if sol.flavour == "spatial":
         tr = sol.trajectories
@@ -199,5 +203,10 @@ def write_results(sol: Solution, task: LiftTask, out: Path) -> dict[str, Path]:
     paths = {"result": out / "result.json", "trajectories": out / "trajectories.csv", "task": out / "task.json"}
     paths["result"].write_text(json.dumps(jsonable(result_dict(sol, task)), indent=2) + "\n")
     trajectory_table(sol).to_csv(paths["trajectories"], index=False, float_format="%.8g")
+    if sol.stand_up_trajectories is not None:  # the standing up after the set-down: the box rests on the table
+        paths["stand_up"] = out / "stand_up.csv"
+        table = trajectory_table(sol, sol.stand_up_trajectories)
+        table.drop(columns=[c for c in table.columns if c.startswith("box_")]).to_csv(
+            paths["stand_up"], index=False, float_format="%.8g")
     paths["task"].write_text(json.dumps(task_dict(task), indent=2) + "\n")
     return paths

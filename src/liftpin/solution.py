@@ -117,6 +117,11 @@ class Solution:
     # computes the joints at a range limit at "start" and "end" (liftpin.static_ends.range_bounds): see
     # :attr:`range_bounds`, which calls it once, when first asked
     range_check: Callable[[], dict[str, list[dict]]] | None = None
+    # the standing-up phase after the set-down (motion.stand_up; None without one): time_s [s], effort_integral
+    # [s] (∫ effort dt, the lift's integrand), end_posture_rad, upright_joints and its between-node check
+    stand_up: dict[str, object] | None = None
+    # the phase's report quantities at its normalised times (time counted from the start of the lift)
+    stand_up_sampler: Callable[[np.ndarray], dict[str, np.ndarray]] | None = None
     _unsealed: bool = False
     _cache: dict[str, dict] = field(default_factory=dict, repr=False)
 
@@ -187,6 +192,17 @@ class Solution:
         if "dense" not in self._cache:
             self._cache["dense"] = self.sample(OUTPUT_POINTS)
         return self._cache["dense"]
+
+    @property
+    def stand_up_trajectories(self) -> dict[str, np.ndarray] | None:
+        """The standing-up phase (``motion.stand_up``) on 101 equally spaced samples, as :attr:`trajectories`
+        (``time`` from the start of the lift, so from T to T + T_up); None without one."""
+        self._check_seal()
+        if self.stand_up_sampler is None:
+            return None
+        if "stand_up" not in self._cache:
+            self._cache["stand_up"] = self.stand_up_sampler(np.linspace(0.0, 1.0, OUTPUT_POINTS))
+        return self._cache["stand_up"]
 
     @property
     def node_trajectories(self) -> dict[str, np.ndarray]:

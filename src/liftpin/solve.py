@@ -164,9 +164,16 @@ def _posture_failure(loc, weight_N: float, s: float, diagnosis) -> str:  # noqa:
 
 
 def initial_guess(prob: LiftProblem, weight_N: float, duration: float, progress: bool) -> np.ndarray:  # noqa: N803
-    """The starting point of the first run (see the module docstring)."""
+    """The starting point of the first run (see the module docstring); with a standing-up phase, its ramp to
+    upright from the lift's end (:meth:`liftpin.problem.stand_up.StandUp.initial`)."""
     if prob.flavour.kind == "spatial":
         return _initial_guess_spatial(prob, progress)
+    x0 = _initial_guess_sagittal(prob, weight_N, duration)
+    return x0 if prob.stand_up is None else prob.stand_up.initial(x0)
+
+
+def _initial_guess_sagittal(prob: LiftProblem, weight_N: float, duration: float) -> np.ndarray:  # noqa: N803
+    """The static start and end postures (:func:`predict_posture`) joined by a ramp over ``duration`` [s]."""
     q0 = predict_posture(prob, 0.0, weight_N)
     q1 = predict_posture(prob, 1.0, weight_N)
     lay = prob.layout
@@ -182,7 +189,8 @@ def initial_guess(prob: LiftProblem, weight_N: float, duration: float, progress:
 
 def _initial_guess_spatial(prob: LiftProblem, progress: bool) -> np.ndarray:
     """The sagittal10 prediction of the same task (node-only), its sagittal angles on both sides (the 2D spine
-    angle to the lumbar joint), shoulders abducted, an even split of the ground reaction."""
+    angle to the lumbar joint), shoulders abducted, an even split of the ground reaction; with a standing-up
+    phase, the 2D standing up mapped the same way."""
     task = prob.task
     task2 = dataclasses.replace(task, study=dataclasses.replace(task.study, model="sagittal10"),
                                 solver=dataclasses.replace(task.solver, progress=False, refine=False),
@@ -196,21 +204,28 @@ def _initial_guess_spatial(prob: LiftProblem, progress: bool) -> np.ndarray:
     from liftpin.problem.splines import basis
 
     lay, fl = prob.layout, prob.flavour
-    b = basis(lay.n_ctrl, tr["s"]).values
     x0 = np.zeros(lay.nx)
-    for j, name in enumerate(fl.independent):
-        kind = name.removesuffix("_r").removesuffix("_l")
-        source = {"lumbar_flexion": "spine_flexion"}.get(name, kind)
-        if source in sol2.joint_names:
-            target = sol2.column(source)
-        elif kind == "shoulder_abduction":
-            target = np.full(len(b), INITIAL_ABDUCTION_RAD)
-        else:
-            target = np.zeros(len(b))
-        ctrl = np.linalg.lstsq(b, target, rcond=None)[0]
-        ctrl[:3], ctrl[-3:] = target[0], target[-1]  # keep the static start and end
-        for i in range(lay.n_ctrl):
-            x0[lay.p_index(i, j)] = ctrl[i]
+    phases = [(tr, lay.n_ctrl, lay.p_index)]
+    if prob.stand_up is not None:  # the 2D standing up, on the 3D standing-up spline
+        from liftpin.problem.stand_up import N_CTRL
+
+        phases.append((sol2.stand_up_trajectories, N_CTRL, lay.r_index))
+        x0[lay.tr_index] = sol2.stand_up["time_s"]
+    for traj, n_ctrl, index in phases:
+        b = basis(n_ctrl, traj["s"]).values
+        for j, name in enumerate(fl.independent):
+            kind = name.removesuffix("_r").removesuffix("_l")
+            source = {"lumbar_flexion": "spine_flexion"}.get(name, kind)
+            if source in sol2.joint_names:
+                target = sol2.column(source, traj)
+            elif kind == "shoulder_abduction":
+                target = np.full(len(b), INITIAL_ABDUCTION_RAD)
+            else:
+                target = np.zeros(len(b))
+            ctrl = np.linalg.lstsq(b, target, rcond=None)[0]
+            ctrl[:3], ctrl[-3:] = target[0], target[-1]  # keep the static start and end
+            for i in range(n_ctrl):
+                x0[index(i, j)] = ctrl[i]
     x0[lay.load_index] = sol2.weight_N / 2 / WEIGHT_SCALE_N
     x0[lay.t_index] = sol2.lift_time_s
     lbx, ubx = prob.bounds()
@@ -509,6 +524,12 @@ def _solution(prob: LiftProblem, built, runs: list[SolverRun], norm: dict, failu
     if task.solver.refine:  # held to the check tolerances; otherwise only reported
         viol = sorted(viol + between, key=lambda v: -v.amount)
     check["beyond_tolerance"] = [v.name for v in between]
+    stand_up = None
+    if prob.stand_up is not None:  # its own check grid: held to the same tolerances, not refined
+        stand_up = prob.stand_up.summary(final.x)
+        if task.solver.refine:
+            viol = sorted(viol + [Violation(*v) for v in prob.stand_up.check(final.x)["beyond_tolerance"]],
+                          key=lambda v: -v.amount)
     max_v = float(np.max(np.maximum(built.lbg - g, 0) + np.maximum(g - built.ubg, 0), initial=0.0))
     max_v = max([max_v] + [v.amount for v in viol])
     check.update({"constraint_only_nodes": len(prob.extra_s) + len(prob.pinned_s), "refinements": rounds,
@@ -518,7 +539,7 @@ def _solution(prob: LiftProblem, built, runs: list[SolverRun], norm: dict, failu
     return _solution_of(prob, final.x.copy(), objective=final.objective, runs=runs, build_s=build_s,
                         max_violation=max_v, violated=viol, normalization=norm, active=active, check_grid=check,
                         failure=failure, sizes={"variables": built.nx, "constraints": built.ng,
-                                                "nodes": built.n_nodes})
+                                                "nodes": built.n_nodes}, stand_up=stand_up)
 
 
 def _solution_of(prob: LiftProblem, x: np.ndarray, **fields) -> Solution:
@@ -531,6 +552,7 @@ def _solution_of(prob: LiftProblem, x: np.ndarray, **fields) -> Solution:
         lift_time_s=float(x[lay.t_index]), sampler=lambda s: prob.sample(x, s), x_final=x,
         node_s=prob.objective_s.copy(), joint_names=list(model.names[1:]), strength_dofs=list(fl.strength),
         range_check=lambda: range_bounds(prob, x),
+        stand_up_sampler=None if prob.stand_up is None else (lambda s: prob.stand_up.sample(x, s)),
         contacts=[c.label or "feet" for c in prob.quantities.contacts], hands=[h or "hands" for h in fl.hand_labels],
         descriptions=dict(fl.descriptions), **fields,
     )
@@ -551,12 +573,22 @@ def solution_from_vector(task: LiftTask, subject: Subject, x: np.ndarray) -> Sol
     check = check_grid(prob, x)
     between = check.pop("violated") if task.solver.refine else []
     check.pop("violated", None)
+    stand_up = None
+    if prob.stand_up is not None:  # its nodes, and its own check grid
+        up = prob.stand_up
+        g_up = np.array(prob.node_function.map(len(up.s))(up.node_inputs(x, up.s))[0])
+        lb_up, ub_up = up.bounds()
+        labels_up = [f"{lab}:{nm}" for lab in up.labels for nm in prob.node_names]
+        viol += violations(g_up.ravel(order="F"), lb_up.ravel(order="F"), ub_up.ravel(order="F"), labels_up, 1e-4)
+        stand_up = up.summary(x)
+        if task.solver.refine:
+            between += [Violation(*v) for v in up.check(x)["beyond_tolerance"]]
     run = SolverRun("read back", "Solve_Succeeded" if not viol else "Read_Back_Violated", 0, 0.0, float("nan"), x,
                     np.zeros(0))
     x = np.asarray(x, dtype=float)
     return _solution_of(prob, x, objective=float("nan"), runs=[run], build_s=0.0,
                         max_violation=max([0.0] + [v.amount for v in viol + between]), violated=viol + between,
-                        check_grid=check)
+                        check_grid=check, stand_up=stand_up)
 
 
 def active_rows(prob: LiftProblem, built, g: np.ndarray, final: SolverRun) -> list[dict]:
@@ -572,8 +604,12 @@ def active_rows(prob: LiftProblem, built, g: np.ndarray, final: SolverRun) -> li
         row = name.split(":", 1)[-1]
         block, _, entry = row.partition("[")
         k = int(built.node_of_row[i]) if built.node_of_row[i] >= 0 else None
-        out.append({"name": name, "block": block, "entry": entry.rstrip("]") or None,
-                    "time_s": None if k is None else float(prob.node_s[k] * duration)})
+        if k is not None and k >= len(prob.node_s):  # a node of the standing-up phase, after t = T
+            up = prob.stand_up
+            time_s = duration + float(up.s[k - len(prob.node_s)] * final.x[prob.layout.tr_index])
+        else:
+            time_s = None if k is None else float(prob.node_s[k] * duration)
+        out.append({"name": name, "block": block, "entry": entry.rstrip("]") or None, "time_s": time_s})
     return out
 
 

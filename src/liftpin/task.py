@@ -117,7 +117,16 @@ class Motion:
     static effort that holds the box at its end place within every node constraint (with the angles of
     ``end_posture_rad``, if any): the limit of an ever longer ``hold_end_s``, where the holding outweighs the lift,
     and the posture the body would hold the box in. It is found before the lift (``liftpin.static_ends``) and
-    fixes the end."""
+    fixes the end.
+
+    ``stand_up`` (a lift that ends on a table, ``table.kind = "table"``): after the set-down at t = T the hands
+    release the box and the body stands up, in ``stand_up_time_s`` [s] (fixed) or a free time within
+    ``stand_up_time_bounds_s`` [s], to upright standing: the legs, pelvis and trunk at the model's neutral
+    posture (every rotation 0), arms free. That return is a second phase with its own spline and node grid
+    (:mod:`liftpin.problem.stand_up`): it holds strength, foot contact and balance, carries no load, and its
+    effort is added to the lift's (``∫₀ᵀ effort dt + ∫ effort dt`` over the return, in both objectives), so the
+    set-down posture pays for the standing up it leaves. ``False`` (default): Eq. 9 of Zaman et al. (2021) and
+    Ayoub (1998) Eq. 1, where nothing after t = T is costed."""
 
     lift_time_s: number(0.1, 10.0) | None = None
     lift_time_bounds_s: pair(0.1, 10.0) = (0.5, 3.0)
@@ -127,9 +136,22 @@ class Motion:
     end_posture_rad: dict[str, number(-2 * math.pi, 2 * math.pi)] = field(default_factory=dict)
     hold_end_s: number(0.0, 600.0) = 0.0
     end_posture: Literal["free", "least_static_effort"] = "free"
+    stand_up: bool = False
+    stand_up_time_s: number(0.1, 10.0) | None = None
+    stand_up_time_bounds_s: pair(0.1, 10.0) = (0.5, 3.0)
 
     def __post_init__(self) -> None:
         check_order("lift_time_bounds_s", self.lift_time_bounds_s, "s")
+        check_order("stand_up_time_bounds_s", self.stand_up_time_bounds_s, "s")
+        if not self.stand_up:
+            for key, default in (("stand_up_time_s", None), ("stand_up_time_bounds_s", (0.5, 3.0))):
+                if getattr(self, key) != default:
+                    raise InvalidFieldError(key, getattr(self, key), "no value without stand_up = true (there is "
+                                            "no standing up to time)")
+        lo, hi = self.stand_up_time_bounds_s
+        if self.stand_up_time_s is not None and not lo <= self.stand_up_time_s <= hi:
+            raise InvalidFieldError("stand_up_time_s", self.stand_up_time_s,
+                                    f"a number in stand_up_time_bounds_s = [{lo}, {hi}] s")
         check_order("weight_bounds_N", self.weight_bounds_N, "N")
         lo, hi = self.lift_time_bounds_s
         if self.lift_time_s is not None and not lo <= self.lift_time_s <= hi:
@@ -406,6 +428,10 @@ class LiftTask:
             raise InvalidFieldError("motion.hold_end_s", motion.hold_end_s,
                                     "0 with a table (the box ends resting on it, nothing is held); a holding time "
                                     "needs table.kind = 'none'", source)
+        if motion.stand_up and table.kind != "table":
+            raise InvalidFieldError("motion.stand_up", True,
+                                    "false without a table (the box ends held in the hands, nothing is released; "
+                                    "cost the holding with motion.hold_end_s)", source)
         if motion.end_posture == "least_static_effort":
             why = None
             if table.kind != "none":

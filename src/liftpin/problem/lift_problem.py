@@ -7,7 +7,10 @@ Decision vector ``x`` (size ``n_ctrl·(n + n_channels) + n_loads + 1``), in this
   column by column: the ``n`` independent joints [rad or m], then the flavour's extra channels divided by
   :data:`CHANNEL_SCALE` (spatial: the foot-load distribution [N, N·m]; none in the sagittal flavour);
 - the hand loads divided by :data:`WEIGHT_SCALE_N` (one in 2D, right and left in 3D) [hN];
-- ``T``: lift time [s].
+- ``T``: lift time [s];
+- with ``motion.stand_up`` only: ``R`` [N_CTRL x (n + n_channels)], the standing-up spline's control points
+  (column by column, channels scaled as in ``P``), then ``T_up``, its duration [s]
+  (:mod:`liftpin.problem.stand_up`).
 
 Parameters ``p = (c_effort, c_weight)`` weight the objective terms, so the runs of the Eq. 9 normalisation
 share one build: ``J = c_effort·∫ effort dt - c_weight·log(W + LOG_OFFSET_N)``, ``W`` the total box weight.
@@ -40,6 +43,8 @@ from liftpin.problem.nlp import BuiltNLP, GlobalTerms, NodeGroup, NodeTerms, bui
 from liftpin.problem.sagittal import Sagittal
 from liftpin.problem.spatial import Spatial
 from liftpin.problem.splines import SplineBasis, basis, node_entries, trapezoid_weights
+from liftpin.problem.stand_up import N_CTRL as STAND_UP_CTRL
+from liftpin.problem.stand_up import StandUp
 from liftpin.subject import Subject
 from liftpin.task import LiftTask
 
@@ -52,6 +57,7 @@ SYMMETRY_RAD = 0.1  # 3D: |P_right - P_left| <= 0.1 rad on every paired joint's 
 MIRROR_RAD = SYMMETRY_RAD / 2
 WEIGHT_DIFFERENCE_N = (0.0, 20.0)  # 3D: 0 <= W_R - W_L <= 20 N (Eq. 12)
 GLOBAL_BLOCKS = ("static_start", "static_end", "box_start", "box_end")
+STAND_UP_BLOCKS = ("stand_up_start", "stand_up_static_end")  # motion.stand_up only
 SPATIAL_GLOBAL_BLOCKS = ("kinematic_symmetry", "mirror_symmetry", "hand_load_difference")  # 3D only
 FLAVOURS = {"sagittal5": Sagittal, "sagittal10": Sagittal, "full40": Spatial}
 
@@ -64,6 +70,7 @@ class Layout:
     n: int  # independent joints
     n_channels: int
     n_loads: int
+    n_return_ctrl: int = 0  # control points of the standing-up spline (0: no standing-up phase)
 
     @property
     def n_splines(self) -> int:
@@ -71,7 +78,25 @@ class Layout:
 
     @property
     def nx(self) -> int:
-        return self.n_ctrl * self.n_splines + self.n_loads + 1
+        lift = self.n_ctrl * self.n_splines + self.n_loads + 1
+        return lift + (self.n_return_ctrl * self.n_splines + 1 if self.n_return_ctrl else 0)
+
+    def r_index(self, i: int, j: int) -> int:
+        """Index of control point ``i`` of the standing-up spline ``j`` (joints first, then channels)."""
+        return self.t_index + 1 + j * self.n_return_ctrl + i
+
+    @property
+    def tr_index(self) -> int:
+        """Index of the standing-up time ``T_up`` [s]."""
+        if not self.n_return_ctrl:
+            raise IndexError("no standing-up phase (motion.stand_up = false)")
+        return self.t_index + 1 + self.n_return_ctrl * self.n_splines
+
+    def return_points(self, x: np.ndarray) -> np.ndarray:
+        """Control points [n_return_ctrl x n_splines] of the standing-up spline of ``x``."""
+        start = self.t_index + 1
+        block = np.asarray(x[start: start + self.n_return_ctrl * self.n_splines])
+        return block.reshape(self.n_splines, self.n_return_ctrl).T
 
     def p_index(self, i: int, j: int) -> int:
         """Index of control point ``i`` of spline ``j`` (joints first, then channels)."""
@@ -118,7 +143,8 @@ class LiftProblem:
         self.flavour: Flavour = FLAVOURS[loaded.name](task, subject, loaded, shared)
         self.flavour.check_options()
         fl, sv = self.flavour, task.solver
-        self.layout = Layout(sv.n_control_points, fl.n, fl.n_channels, fl.n_loads)
+        self.layout = Layout(sv.n_control_points, fl.n, fl.n_channels, fl.n_loads,
+                             STAND_UP_CTRL if task.motion.stand_up else 0)
         self.objective_s = np.linspace(0.0, 1.0, sv.n_nodes)
         z = ca.SX.sym("z", fl.nz_variables)
         nq = fl.quantities(z)
@@ -136,6 +162,7 @@ class LiftProblem:
         node_blocks = {b.name for b in blocks}
         # the names constraints.disabled may give: a 3D-only block in 2D is refused by name, not ignored
         own_globals = GLOBAL_BLOCKS + (SPATIAL_GLOBAL_BLOCKS if fl.kind == "spatial" else ())
+        own_globals += STAND_UP_BLOCKS if task.motion.stand_up else ()
         self.block_names = node_blocks | set(own_globals) | {"experiment_posture"}
         disable(names, lbg, ubg, task.constraints.disabled, self.block_names)
         self.row_lbg, self.row_ubg = lbg, ubg
@@ -151,6 +178,8 @@ class LiftProblem:
                                        for b in self._row_block])
         self.pinned_s = sorted({float(t) for b in blocks for t in b.times})
         self.quantities = nq
+        # the standing-up phase after a set-down (motion.stand_up), None without one
+        self.stand_up: StandUp | None = StandUp(self) if task.motion.stand_up else None
         self._report = None
         # [rad] the independent joints at t = T, fixed (motion.end_posture = "least_static_effort", set by the
         # solve before the runs); None: the end is free within the joint ranges
@@ -395,6 +424,8 @@ class LiftProblem:
             rows = [centre[0] - loc.box_x_m, bottom - loc.box_bottom_z_m] + ([centre[1]] if spatial else [])
             blocks.append(Block(label, ca.vertcat(*rows), 0.0, 0.0, ["x", "z"] + (["y"] if spatial else [])))
         blocks += self.experiment_blocks(joints)
+        if self.stand_up is not None:
+            blocks += self.stand_up.global_blocks(x)
         if spatial:
             blocks += self.symmetry_blocks(joints)
             w_r, w_l = (x[i] for i in lay.load_index)
@@ -508,6 +539,8 @@ class LiftProblem:
                                             f"{hi:.4g}] rad")
                 k = lay.p_index(row, fl.independent.index(name))
                 lbx[k] = ubx[k] = angle
+        if self.stand_up is not None:
+            self.stand_up.bound_variables(lbx, ubx)
         if self.fixed_end is not None:
             for j, angle in enumerate(self.fixed_end):
                 k = lay.p_index(lay.n_ctrl - 1, j)
@@ -524,6 +557,23 @@ class LiftProblem:
             lbx[lay.t_index], ubx[lay.t_index] = mo.lift_time_bounds_s
         return lbx, ubx
 
+    def all_nodes(self, maps=None) -> tuple[sparse.csc_matrix, np.ndarray, sparse.csc_matrix, np.ndarray,
+                                            np.ndarray, np.ndarray, list[str]]:
+        """Every node of the NLP: node maps ``(A, b, E)`` (:meth:`node_maps`), objective weights, bounds [rows x
+        nodes] and labels, the lift's grid followed by the standing-up phase's (``stand_up<k>``), if any.
+        ``maps``: :meth:`node_maps`, when the caller has them."""
+        a, b, e = maps if maps is not None else self.node_maps()
+        weights, lbg, ubg, labels = self.weights, self.node_lbg, self.node_ubg, list(self.node_labels)
+        if self.stand_up is not None:
+            up = self.stand_up
+            a_up, b_up, e_up = up.node_maps()
+            lb_up, ub_up = up.bounds()
+            a, b, e = sparse.vstack([a, a_up]).tocsc(), np.concatenate([b, b_up]), sparse.vstack([e, e_up]).tocsc()
+            weights = np.concatenate([weights, up.weights])
+            lbg, ubg = np.hstack([lbg, lb_up]), np.hstack([ubg, ub_up])
+            labels += up.labels
+        return a, b, e, weights, lbg, ubg, labels
+
     def build(self, ipopt_options: dict | None = None) -> tuple[BuiltNLP, list[str]]:
         """The IPOPT solver and the names of all constraint rows (``<node label>:<name>`` then globals)."""
         lay = self.layout
@@ -536,11 +586,14 @@ class LiftProblem:
         for name in sorted(set().union(*[held for held in self.node_blocks if held is not None])):
             at = np.array([k for k, held in enumerate(self.node_blocks) if held is not None and name in held])
             groups.append(NodeGroup(name, self.block_function(name), self.block_rows(name), at))
-        nodes = NodeTerms(self.node_function, a, b, e, self.weights, self.node_lbg, self.node_ubg,
+        a, b, e, weights, lbg, ubg, labels = self.all_nodes(maps)
+        if self.stand_up is not None:  # its nodes follow the lift's, every row and the objective at each
+            main = np.concatenate([main, len(self.weights) + np.arange(len(self.stand_up.weights))])
+        nodes = NodeTerms(self.node_function, a, b, e, weights, lbg, ubg,
                           n_var=self.flavour.nz_variables, groups=groups, main_nodes=main)
         return build_named(x, p, nodes, self.node_names, glob, glob_names, self.task.solver,
                            f"{self.name}_node", 2.0 if self.flavour.kind == "sagittal" else 5.0, ipopt_options,
-                           node_labels=self.node_labels)
+                           node_labels=labels)
 
     # ----------------------------------------------------------------------------------------------------------
     def report_function(self) -> ca.Function:

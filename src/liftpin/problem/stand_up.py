@@ -1,0 +1,210 @@
+"""The standing-up phase after a set-down (``motion.stand_up``): after the box rests on the table at t = T, the
+hands release it and the body returns to upright standing over ``T_up`` seconds.
+
+Its own cubic B-spline ``R`` [:data:`N_CTRL` x (joints + channels)] over the phase's normalised time
+``σ = (t - T)/T_up`` and its own node grid (:data:`N_NODES` nodes, trapezoid weights) carry it; ``R`` and
+``T_up`` [s] follow the lift time in the decision vector (:class:`liftpin.problem.lift_problem.Layout`).
+
+- **Start:** the set-down posture at rest (``R_0 = R_1 = R_2 = P_last`` for the joints; global rows
+  ``stand_up_start``), no load in the hands from σ = 0 (the box is released at once).
+- **End:** static (``R_-3 = R_-2 = R_-1``, rows ``stand_up_static_end``) and upright: every rotation of the
+  legs, pelvis and trunk at the model's neutral posture, 0 rad (variable bounds on ``R_-1``); the arms
+  (shoulder, elbow, forearm, wrist) and the pelvis translations stay free.
+- **Node constraints:** every block of the lift that concerns the body, at the bounds it has at t = T
+  (strength, foot contact, balance, toes, feet, posture); the blocks of the box (:data:`BOX_BLOCKS`) are free,
+  as it stays on the table. The effort of every node enters the objective with the lift's own integrand:
+  ``∫₀ᵀ effort dt + ∫_T^{T+T_up} effort dt``.
+- **Between nodes:** :meth:`StandUp.check` measures every held row on :data:`CHECK_SAMPLES` samples of the
+  phase (reported, and beyond a block's tolerance it seals the solution); the phase is not refined.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import casadi as ca
+import numpy as np
+from scipy import sparse
+
+from liftpin.problem.blocks import Block
+from liftpin.problem.splines import basis, node_entries, trapezoid_weights
+
+if TYPE_CHECKING:
+    from liftpin.problem.lift_problem import LiftProblem
+
+N_CTRL = 8  # control points of the standing-up spline (3 tied to the set-down, 3 static at the end, 2 free)
+N_NODES = 16  # nodes of its grid, σ = 0 .. 1
+CHECK_SAMPLES = 101  # its between-node check grid
+BOX_BLOCKS = ("box_clears_body", "box_above_floor", "box_clears_table", "hand_distance", "box_level",
+              "box_facing_forward", "experiment_grf")  # free while standing up: the box rests on the table
+ARM_PREFIXES = ("shoulder", "elbow", "forearm", "wrist")  # free at the upright end
+
+
+class StandUp:
+    """The standing-up phase of one :class:`LiftProblem` (see the module docstring)."""
+
+    def __init__(self, prob: LiftProblem) -> None:
+        self.prob = prob
+        self.s = np.linspace(0.0, 1.0, N_NODES)
+        self.weights = trapezoid_weights(self.s)
+        self.basis = basis(N_CTRL, self.s)
+        fl = prob.flavour
+        joints = {j.name: j for j in prob.loaded.skeleton.joints}
+        self.upright = [k for k, name in enumerate(fl.independent)
+                        if joints[name].kind == "revolute" and not name.startswith(ARM_PREFIXES)]
+        self.held = np.array([b not in BOX_BLOCKS for b in prob._row_block])
+        self.translations = [k for k, name in enumerate(fl.independent) if joints[name].kind != "revolute"]
+
+    # --- the node grid --------------------------------------------------------------------------------------
+    @property
+    def labels(self) -> list[str]:
+        return [f"stand_up{k}" for k in range(N_NODES)]
+
+    def node_maps(self) -> tuple[sparse.csc_matrix, np.ndarray, sparse.csc_matrix]:
+        """``z_k = A_k x + b_k + E_k p`` of the phase's nodes, as :meth:`LiftProblem.node_maps`: the joints and
+        channels of ``R``, no hand load, the duration ``T_up`` and the effort weight ``p[0]``."""
+        prob = self.prob
+        lay, fl, sp = prob.layout, prob.flavour, self.basis
+        from liftpin.problem.lift_problem import CHANNEL_SCALE
+
+        nz, n = fl.nz, fl.n
+        rows, cols, vals, e_rows = [], [], [], []
+        for k in range(N_NODES):
+            base = k * nz
+            r, c, v = node_entries(sp, k, n, base, lay.r_index)
+            rows, cols, vals = rows + r, cols + c, vals + v
+            for ch in range(lay.n_channels):
+                for i in np.nonzero(sp.values[k])[0]:
+                    rows.append(base + 3 * n + ch)
+                    cols.append(lay.r_index(int(i), n + ch))
+                    vals.append(CHANNEL_SCALE * float(sp.values[k, i]))
+            off = base + 3 * n + lay.n_channels + lay.n_loads  # the hand loads stay 0
+            rows.append(off)
+            cols.append(lay.tr_index)
+            vals.append(1.0)
+            e_rows.append(off + 1)
+        shape = (N_NODES * nz, lay.nx)
+        a = sparse.csc_matrix((vals, (rows, cols)), shape=shape)
+        e = sparse.csc_matrix((np.ones(len(e_rows)), (e_rows, np.zeros(len(e_rows), int))), shape=(shape[0], 2))
+        b = np.zeros((N_NODES, nz))
+        b[:, fl.nz_variables:] = fl.params.values
+        return a, b.ravel(), e
+
+    def bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """Node bounds [rows x N_NODES]: the lift's at t = T (with node margins) for the body's rows, free for
+        the box's."""
+        lb, ub = (np.repeat(v, N_NODES, axis=1) for v in self.prob.bounds_at(np.array([1.0])))
+        lb[~self.held], ub[~self.held] = -np.inf, np.inf
+        return lb, ub
+
+    def node_inputs(self, x: np.ndarray, s: np.ndarray, c_effort: float = 1.0) -> np.ndarray:
+        """Node inputs ``z`` [nz x len(s)] of the phase at its normalised times ``s``."""
+        from liftpin.problem.lift_problem import CHANNEL_SCALE
+
+        lay, fl = self.prob.layout, self.prob.flavour
+        ctrl = lay.return_points(x)
+        b = basis(N_CTRL, np.asarray(s, dtype=float))
+        m = len(b.s)
+        joints, channels = ctrl[:, : lay.n], ctrl[:, lay.n:]
+        zs = np.hstack([b.values @ joints, b.d1 @ joints, b.d2 @ joints, CHANNEL_SCALE * (b.values @ channels),
+                        np.zeros((m, lay.n_loads)), np.full((m, 1), x[lay.tr_index]), np.full((m, 1), c_effort),
+                        np.tile(fl.params.values, (m, 1))])
+        return zs.T
+
+    # --- global rows and variable bounds --------------------------------------------------------------------
+    def global_blocks(self, x: ca.SX) -> list[Block]:
+        """``stand_up_start`` (the first three points at the set-down posture) and ``stand_up_static_end``."""
+        lay = self.prob.layout
+        ctrl = ca.reshape(x[: lay.n_ctrl * lay.n_splines], lay.n_ctrl, lay.n_splines)
+        last = ctrl[lay.n_ctrl - 1, : lay.n]
+        r = ca.reshape(x[lay.r_index(0, 0): lay.r_index(0, 0) + N_CTRL * lay.n_splines], N_CTRL, lay.n_splines)
+        joints = r[:, : lay.n]
+        start = ca.vertcat(*[joints[i, :] - last for i in range(3)])
+        return [Block("stand_up_start", ca.vec(start), 0.0, 0.0),
+                Block("stand_up_static_end", ca.vec(joints[-2:, :] - joints[-3:-1, :]), 0.0, 0.0)]
+
+    def bound_variables(self, lbx: np.ndarray, ubx: np.ndarray) -> None:
+        """Joint ranges on ``R``, the upright end (0 rad) and the phase's time bounds, in place."""
+        prob = self.prob
+        lay, mo = prob.layout, prob.task.motion
+        joints = {j.name: j for j in prob.loaded.skeleton.joints}
+        for j, name in enumerate(prob.flavour.independent):
+            for i in range(N_CTRL):
+                lbx[lay.r_index(i, j)], ubx[lay.r_index(i, j)] = joints[name].lower, joints[name].upper
+        for j in self.upright:
+            lbx[lay.r_index(N_CTRL - 1, j)] = ubx[lay.r_index(N_CTRL - 1, j)] = 0.0
+        if mo.stand_up_time_s is not None:
+            lbx[lay.tr_index] = ubx[lay.tr_index] = mo.stand_up_time_s
+        else:
+            lbx[lay.tr_index], ubx[lay.tr_index] = mo.stand_up_time_bounds_s
+
+    def initial(self, x0: np.ndarray) -> np.ndarray:
+        """``x0`` with the phase filled in: a ramp from its set-down posture to the same posture with the upright
+        joints and the translations at 0 (the neutral standing posture), the channels held at their set-down
+        values, ``T_up`` the fixed time or the middle of its bounds."""
+        lay, mo = self.prob.layout, self.prob.task.motion
+        x0 = np.array(x0, dtype=float)
+        last = lay.control_points(x0)[-1]
+        target = last.copy()
+        target[self.upright] = 0.0
+        target[self.translations] = 0.0  # where the neutral posture stands on the feet's places
+        ramp = np.clip((np.arange(N_CTRL) - 2) / (N_CTRL - 5), 0.0, 1.0)
+        for j in range(lay.n_splines):
+            for i in range(N_CTRL):
+                value = last[j] + (target[j] - last[j]) * ramp[i] if j < lay.n else last[j]
+                x0[lay.r_index(i, j)] = value
+        x0[lay.tr_index] = mo.stand_up_time_s or float(np.mean(mo.stand_up_time_bounds_s))
+        return x0
+
+    # --- what it did ----------------------------------------------------------------------------------------
+    def check(self, x: np.ndarray) -> dict[str, object]:
+        """The held rows on :data:`CHECK_SAMPLES` samples of the phase: the largest excess per block and the rows
+        beyond their block's tolerance, as ``(name, value, lower, upper)`` at their worst sample."""
+        prob = self.prob
+        s = np.linspace(0.0, 1.0, CHECK_SAMPLES)
+        g = np.array(prob.node_function.map(len(s))(self.node_inputs(x, s))[0])
+        lb, ub = (np.repeat(v, len(s), axis=1) for v in prob.bounds_at(np.array([1.0]), margins=False))
+        with np.errstate(invalid="ignore"):
+            excess = np.maximum(np.maximum(lb - g, g - ub), 0.0)
+        excess = np.where(np.isnan(g), np.inf, excess)
+        excess[~self.held] = 0.0
+        per_block: dict[str, float] = {}
+        for i, block in enumerate(prob._row_block):
+            if self.held[i]:
+                per_block[block] = max(per_block.get(block, 0.0), float(excess[i].max()))
+        t_up, t_lift = float(x[prob.layout.tr_index]), float(x[prob.layout.t_index])
+        beyond = []
+        for i in np.flatnonzero(excess.max(axis=1) > prob.row_check_tol):
+            k = int(np.argmax(excess[i]))
+            beyond.append((f"t={t_lift + s[k] * t_up:.4f}s:stand_up:{prob.node_names[i]}", float(g[i, k]),
+                           float(lb[i, k]), float(ub[i, k])))
+        return {"points": len(s), "max_excess_by_constraint": per_block, "beyond_tolerance": beyond}
+
+    def sample(self, x: np.ndarray, s: np.ndarray) -> dict[str, np.ndarray]:
+        """Every report quantity of the phase at its normalised times ``s`` (as :meth:`LiftProblem.sample`),
+        with ``time`` [s] counted from the start of the lift (``T + s·T_up``) and ``s``."""
+        prob = self.prob
+        s = np.asarray(s, dtype=float)
+        fn = prob.report_function().map(len(s))
+        outs = fn(self.node_inputs(x, s))
+        lay = prob.layout
+        out = {"time": float(x[lay.t_index]) + s * float(x[lay.tr_index]), "s": s}
+        for name, value in zip(fn.name_out(), outs, strict=True):
+            arr = np.array(value)
+            out[name] = arr.T if arr.shape[1] == len(s) else arr.reshape(arr.shape[0], len(s), -1).transpose(1, 0, 2)
+        return out
+
+    def summary(self, x: np.ndarray) -> dict[str, object]:
+        """The phase in numbers: its time [s], its effort integral ``∫ effort dt`` [s] (the lift's integrand),
+        the posture it ends in [rad], and its between-node check."""
+        prob = self.prob
+        lay = prob.layout
+        z = self.node_inputs(x, self.s)
+        effort = np.array(prob.node_function.map(N_NODES)(z)[1]).ravel()  # T_up · effort at each node
+        end = lay.return_points(x)[-1, : lay.n]
+        check = self.check(x)
+        return {"time_s": float(x[lay.tr_index]), "effort_integral": float(self.weights @ effort),
+                "end_posture_rad": dict(zip(prob.flavour.independent, map(float, end), strict=True)),
+                "upright_joints": [prob.flavour.independent[j] for j in self.upright],
+                "check": {"points": check["points"], "max_excess_by_constraint": check["max_excess_by_constraint"],
+                          "beyond_tolerance": [v[0] for v in check["beyond_tolerance"]]}}

@@ -1,0 +1,149 @@
+"""``motion.stand_up``: after the set-down the body stands up to upright in a second phase on its own grid, whose
+effort is added to the lift's; refused where nothing is set down; the 2D reference then ends with no joint at a
+range bound."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from liftpin.exceptions import LiftpinError
+from liftpin.problem.lift_problem import LiftProblem
+from liftpin.problem.splines import trapezoid_weights
+from liftpin.problem.stand_up import N_CTRL
+from liftpin.results import task_dict
+from liftpin.solve import predict
+from liftpin.subject import GRAVITY_M_S2, load_subject, reference_subject
+from liftpin.task import load_task, task_from_dict
+from tests.tasks import small_2d_lift, small_3d_lift
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def test_stand_up_is_refused_without_a_table() -> None:
+    data = small_2d_lift("up", end={"box_x_m": 0.35, "box_bottom_z_m": 1.03}, table={"kind": "none"})
+    data["motion"] = dict(data["motion"], stand_up=True)
+    with pytest.raises(LiftpinError) as err:
+        task_from_dict(data)
+    assert "motion.stand_up" in str(err.value) and "motion.hold_end_s" in str(err.value)
+
+
+@pytest.mark.parametrize(("motion", "field"), [({"stand_up_time_s": 1.0}, "stand_up_time_s"),
+                                               ({"stand_up_time_bounds_s": [0.5, 2.0]}, "stand_up_time_bounds_s"),
+                                               ({"stand_up": True, "stand_up_time_s": 4.0}, "stand_up_time_s"),
+                                               ({"stand_up": True, "stand_up_time_bounds_s": [2.0, 1.0]},
+                                                "stand_up_time_bounds_s")])
+def test_stand_up_times_are_checked(motion: dict, field: str) -> None:
+    """A standing-up time without a standing-up phase is refused by name, as is one outside its bounds."""
+    data = small_2d_lift("up")
+    data["motion"] = dict(data["motion"], **motion)
+    with pytest.raises(LiftpinError) as err:
+        task_from_dict(data)
+    assert field in str(err.value)
+
+
+def test_3d_stand_up_layout_and_upright_end() -> None:
+    """The same phase in 3D: ``R`` and ``T_up`` follow the lift time; the last control point holds every rotation
+    of the legs, pelvis and trunk at 0, not the arms or the pelvis translations."""
+    data = small_3d_lift("up3d")
+    data["motion"] = dict(data["motion"], stand_up=True, stand_up_time_s=1.2)
+    prob = LiftProblem(task_from_dict(data), reference_subject())
+    plain = LiftProblem(task_from_dict(small_3d_lift("plain3d")), reference_subject())
+    lay = prob.layout
+    assert lay.nx == plain.layout.nx + N_CTRL * lay.n_splines + 1
+    upright = {prob.flavour.independent[j] for j in prob.stand_up.upright}
+    assert {"pelvis_tilt", "pelvis_list", "pelvis_rotation", "lumbar_flexion", "thoracic_rotation", "hip_flexion_r",
+            "knee_flexion_l", "ankle_dorsiflexion_r", "subtalar_inversion_l"} <= upright
+    assert not upright & {"pelvis_tx", "pelvis_ty", "pelvis_tz", "shoulder_flexion_r", "elbow_flexion_l",
+                          "forearm_pronation_r", "wrist_flexion_l"}
+    lbx, ubx = prob.bounds()
+    for j in range(lay.n):
+        k = lay.r_index(N_CTRL - 1, j)
+        assert (lbx[k] == ubx[k] == 0.0) == (j in prob.stand_up.upright)
+    assert lbx[lay.tr_index] == ubx[lay.tr_index] == 1.2
+    assert "stand_up0:strength_upper[hip_flexion_r]" in prob.build()[1]
+
+
+@pytest.fixture(scope="module")
+def reference_with_stand_up():
+    """The 2D reference task (pipelines/subject8_2d.toml) with the standing-up phase: about 20 s."""
+    task = load_task(REPO / "pipelines" / "subject8_2d.toml")
+    data = task_dict(task)
+    data.pop("source", None)
+    data["motion"]["stand_up"] = True
+    data["solver"]["progress"] = False
+    task = task_from_dict(data)
+    subject = load_subject(task.study.subject)
+    sol = predict(task, subject)
+    return task, subject, sol
+
+
+def test_reference_with_stand_up_ends_inside_every_range(reference_with_stand_up) -> None:
+    """The Done-when line of issue 11: with the standing up costed, no joint of the 2D reference is at a range
+    bound at t = T, and the phase is clean on its own check grid."""
+    _, _, sol = reference_with_stand_up
+    assert sol.success, sol.reason()
+    assert sol.range_bounds["end"] == []
+    check = sol.stand_up["check"]
+    assert check["points"] == 101 and check["beyond_tolerance"] == []
+    assert max(check["max_excess_by_constraint"].values()) <= 1e-6
+
+
+def test_stand_up_joins_the_set_down_and_ends_upright_at_rest(reference_with_stand_up) -> None:
+    """σ = 0: the set-down posture, at rest; σ = 1: upright (legs and trunk at 0), at rest, carried by the feet
+    alone: the vertical ground reaction equals body weight and the horizontal one vanishes."""
+    task, subject, sol = reference_with_stand_up
+    prob = LiftProblem(task, subject)
+    up = prob.stand_up.sample(sol.x, np.array([0.0, 1.0]))
+    lift_end = sol.sample(np.array([1.0]))
+    np.testing.assert_allclose(up["q"][0], lift_end["q"][0], atol=1e-9)
+    np.testing.assert_allclose(up["v"], 0.0, atol=1e-9)
+    np.testing.assert_allclose(up["a"], 0.0, atol=1e-9)
+    q_end = dict(zip(prob.flavour.independent, prob.layout.return_points(sol.x)[-1], strict=False))
+    for name in ("hip_flexion", "knee_flexion", "ankle_dorsiflexion", "spine_flexion"):
+        assert q_end[name] == 0.0
+    np.testing.assert_allclose(up["hand_force_hands"], 0.0, atol=1e-12)
+    wrench = up["wrench_feet"][1]  # force [N] and moment [N·m] of the floor on the feet, world axes
+    weight = subject.mass_kg * GRAVITY_M_S2
+    assert wrench[2] == pytest.approx(weight, rel=1e-9)
+    assert abs(wrench[0]) < 1e-6 * weight
+    assert sol.stand_up["time_s"] == pytest.approx(float(sol.x[prob.layout.tr_index]))
+    assert task.motion.stand_up_time_bounds_s[0] <= sol.stand_up["time_s"] <= task.motion.stand_up_time_bounds_s[1]
+
+
+def test_objective_adds_the_stand_up_effort(reference_with_stand_up) -> None:
+    """J = c_effort·(∫₀ᵀ effort dt + ∫ effort dt over the standing up) - c_weight·log(W + 10), each integral the
+    trapezoid rule over its own nodes."""
+    _, _, sol = reference_with_stand_up
+    lift = sol.sample(sol.node_s)
+    lift_effort = sol.lift_time_s * float(trapezoid_weights(sol.node_s) @ lift["effort"].ravel())
+    up_effort = sol.stand_up["effort_integral"]
+    assert up_effort > 0
+    norm = sol.normalization
+    expected = norm["c_effort"] * (lift_effort + up_effort) - norm["c_weight"] * np.log(sol.weight_N + 10.0)
+    assert sol.objective == pytest.approx(expected, rel=1e-9, abs=1e-12)
+
+
+def test_stand_up_csv_is_written_beside_the_lift(reference_with_stand_up, tmp_path) -> None:
+    """``stand_up.csv``: the lift's columns without the box's, from T to T + T_up, starting where trajectories.csv
+    ends; ``result.json`` carries the phase's summary."""
+    import json
+
+    import pandas as pd
+
+    from liftpin.results import write_results
+
+    task, _, sol = reference_with_stand_up
+    paths = write_results(sol, task, tmp_path)
+    lift, up = pd.read_csv(paths["trajectories"]), pd.read_csv(paths["stand_up"])
+    assert len(up) == 101 and not [c for c in up.columns if c.startswith("box_")]
+    assert set(up.columns) == {c for c in lift.columns if not c.startswith("box_")}
+    assert up["time_s"].iloc[0] == pytest.approx(lift["time_s"].iloc[-1], rel=1e-7)  # 8 digits in the files
+    assert up["time_s"].iloc[-1] == pytest.approx(sol.lift_time_s + sol.stand_up["time_s"], rel=1e-7)
+    for col in ("q_hip_flexion", "q_spine_flexion", "q_elbow_flexion"):
+        assert up[col].iloc[0] == pytest.approx(lift[col].iloc[-1], abs=1e-5)
+    # both at rest: releasing the box takes its weight off the feet, and nothing else changes
+    assert lift["grf_z_N"].iloc[-1] - up["grf_z_N"].iloc[0] == pytest.approx(sol.weight_N, rel=1e-6)
+    assert json.loads(paths["result"].read_text())["stand_up"]["time_s"] == pytest.approx(sol.stand_up["time_s"])
