@@ -254,15 +254,18 @@ def _t(table: pd.DataFrame, k: int) -> str:
     return f"t = {table['time_s'][k]:.3f} s"
 
 
-def check_case(folder: Path) -> list[Row]:
-    """All checks of one result folder."""
+def check_case(folder: Path, csv: str = "trajectories.csv") -> list[Row]:
+    """All checks of one result folder: of its lift (``trajectories.csv``), or of its standing up after the
+    set-down (``stand_up.csv``, ``motion.stand_up``: no load in the hands, the box on the table, so only the
+    toe, ground-reaction and COP checks)."""
     task = json.loads((folder / "task.json").read_text(encoding="utf-8"))
     result = json.loads((folder / "result.json").read_text(encoding="utf-8"))
-    table = pd.read_csv(folder / "trajectories.csv")
+    table = pd.read_csv(folder / csv)
+    lift = csv == "trajectories.csv"
     model_name = task["study"]["model"]
     urdf = REPO / "models" / "urdf" / f"{model_name}.urdf"
     subject_file = REPO / "models" / "urdf" / "subject.json"
-    case, commit = folder.name, _commit_of(result, task)
+    case, commit = folder.name if lift else f"{folder.name} (standing up)", _commit_of(result, task)
     if not urdf.exists() or not subject_file.exists():
         return [Row(case, "all", "skipped", "", f"{urdf.name} or subject.json missing in models/urdf", "")]
     subject = json.loads(subject_file.read_text(encoding="utf-8"))
@@ -270,7 +273,7 @@ def check_case(folder: Path) -> list[Row]:
         raise SystemExit(f"{subject_file}: subject {subject['subject']['name']}, the task's is "
                          f"{task['study']['subject']}")
     z = float(subject["subject"]["strength_z"])
-    weight_N = float(result["weight_N"])  # noqa: N806
+    weight_N = float(result["weight_N"]) if lift else 0.0  # noqa: N806  the box left in the hands
     body_weight_N = float(subject["subject"]["mass_kg"]) * GRAVITY_M_S2  # noqa: N806
     tols = result.get("check_grid", {}).get("tolerances", {})
     model = pin.buildModelFromUrdf(str(urdf))
@@ -307,12 +310,13 @@ def check_case(folder: Path) -> list[Row]:
         def joint(name: str) -> np.ndarray:
             return data.oMi[model.getJointId(name)].translation.copy()
 
-        centre = np.array([table["box_x_m"][k], table["box_y_m"][k] if spatial else 0.0, table["box_z_m"][k]])
+        centre = (np.array([table["box_x_m"][k], table["box_y_m"][k] if spatial else 0.0, table["box_z_m"][k]])
+                  if lift else np.zeros(3))
         if spatial:
             grips = [model.getFrameId(f"grip{s}") for s in sides]
             a_centre = np.mean([pin.getFrameClassicalAcceleration(model, data, g, pin.LOCAL_WORLD_ALIGNED).linear
                                 for g in grips], axis=0)
-            az_dev[k] = abs(a_centre[2] - table["box_az_m_s2"][k])
+            az_dev[k] = abs(a_centre[2] - table["box_az_m_s2"][k]) if lift else 0.0
             f_box = weight_N / GRAVITY_M_S2 * (np.array([0.0, 0.0, -GRAVITY_M_S2]) - a_centre)
             loads = [(model.frames[grips[0]].parentJoint, f_box, centre, np.zeros(3))]
             for s in sides:
@@ -354,6 +358,8 @@ def check_case(folder: Path) -> list[Row]:
             cop_margin[s][k] = margins[edge]
             cop_edge[s].append(edge)
 
+        if not lift:  # no box in the hands
+            continue
         # capsules: (name, a, b, radius), projected on x–z
         caps = []
         for s in sides:
@@ -391,21 +397,40 @@ def check_case(folder: Path) -> list[Row]:
         f"{margin_toe:.1e} N·m)",
         f"{_t(table, k)}{' (' + worst_side[1:] + ')' if spatial else ''}; COP ahead of the mtp on {n_ahead} of "
         f"{n} samples",
-        "ground wrench by numeric RNEA (floating base residual zero), box load at the box centre" if not spatial
+        "ground wrench by numeric RNEA (floating base residual zero), "
+        + ("box load at the box centre" if lift else "no load") if not spatial
         else "per-foot GRF/COP columns of trajectories.csv, Pinocchio mtp_r/mtp_l frames", commit))
     if spatial:
         kf, km = int(np.argmax(grf_dev[:, 0])), int(np.argmax(grf_dev[:, 1]))
         rows.append(Row(case, "csv foot wrenches against the motion", f"{grf_dev[kf, 0]:.1e} N, "
                         f"{grf_dev[km, 1]:.1e} N·m", "0 (floating base unactuated)",
-                        f"{_t(table, kf)} (force), {_t(table, km)} (moment); box az vs grips "
-                        f"{az_dev.max():.1e} m/s²",
-                        "RNEA root generalized forces with both csv foot wrenches and the box load "
-                        "(W/g)(g − a_grips) at the box centre", commit))
+                        f"{_t(table, kf)} (force), {_t(table, km)} (moment)"
+                        + (f"; box az vs grips {az_dev.max():.1e} m/s²" if lift else ""),
+                        "RNEA root generalized forces with both csv foot wrenches"
+                        + (" and the box load (W/g)(g − a_grips) at the box centre" if lift else ", no load"),
+                        commit))
     else:
         kf = int(np.argmax(grf_dev[:, 0]))
         rows.append(Row(case, "re-derived ground reaction against the csv", f"ΔFz {grf_dev[:, 0].max():.1e} N, "
                         f"Δx_cop {grf_dev[:, 1].max():.1e} m", "0 (the csv has 8 significant digits)", _t(table, kf),
                         "numeric RNEA against grf_z_N, cop_x_m", commit))
+    if lift:
+        rows += _box_rows(case, table, task, tols, clearance, clear_name, corner, spatial, commit)
+    worst_side = min(sides, key=lambda s: cop_margin[s].min())
+    k = int(np.argmin(cop_margin[worst_side]))
+    rows.append(Row(case, "centre of pressure inside the foot", f"{cop_margin[worst_side][k] * 1e3:.3f} mm",
+                    "≥ 0", f"{cop_edge[worst_side][k]}{' (' + worst_side[1:] + ')' if spatial else ''}, {_t(table, k)}",
+                    ("RNEA COP" if not spatial else "csv COP") + " between Pinocchio heel and toe frames"
+                    + (", along each foot's own axes (Pinocchio sole frame); lateral: distance to the sole point "
+                       "≤ half the foot width" if spatial else ""), commit))
+    return rows
+
+
+def _box_rows(case: str, table: pd.DataFrame, task: dict, tols: dict, clearance: np.ndarray, clear_name: list[str],
+              corner: np.ndarray, spatial: bool, commit: str | None) -> list[Row]:
+    """The box's rows of a lift: its worst clearance of the body capsules and of the table edge."""
+    col = task["collision"]
+    rows = []
     k = int(np.argmin(clearance))
     tol_body = tols.get("box_clears_body")
     rows.append(Row(case, "box into a body capsule (worst clearance)", f"{clearance[k] * 1e3:.2f} mm",
@@ -422,13 +447,6 @@ def check_case(folder: Path) -> list[Row]:
                              if tol_table is not None else ""),
                     f"{_t(table, k)} (all samples but the last)",
                     "max(z_bottom − table height, edge x − x_front)", commit))
-    worst_side = min(sides, key=lambda s: cop_margin[s].min())
-    k = int(np.argmin(cop_margin[worst_side]))
-    rows.append(Row(case, "centre of pressure inside the foot", f"{cop_margin[worst_side][k] * 1e3:.3f} mm",
-                    "≥ 0", f"{cop_edge[worst_side][k]}{' (' + worst_side[1:] + ')' if spatial else ''}, {_t(table, k)}",
-                    ("RNEA COP" if not spatial else "csv COP") + " between Pinocchio heel and toe frames"
-                    + (", along each foot's own axes (Pinocchio sole frame); lateral: distance to the sole point "
-                       "≤ half the foot width" if spatial else ""), commit))
     return rows
 
 
@@ -466,6 +484,8 @@ def main() -> None:
             print(f"{case}: skipped, export/{case} or one of its trajectories.csv, result.json, task.json is absent")
             continue
         rows += check_case(folder)
+        if (folder / "stand_up.csv").exists():  # motion.stand_up: the standing up after the set-down
+            rows += check_case(folder, "stand_up.csv")
     if not rows:
         raise SystemExit("no result folder to check")
     table = markdown(rows)

@@ -44,26 +44,36 @@ def test_stand_up_times_are_checked(motion: dict, field: str) -> None:
     assert field in str(err.value)
 
 
-def test_3d_stand_up_layout_and_upright_end() -> None:
-    """The same phase in 3D: ``R`` and ``T_up`` follow the lift time; the last control point holds every rotation
-    of the legs, pelvis and trunk at 0, not the arms or the pelvis translations."""
+def test_3d_refuses_stand_up_by_name() -> None:
+    """The 3D flavour cannot have the phase yet (its velocity factor's kink at rest stalls IPOPT): refused by
+    name, with the reason, when the problem is made; a 3D task without it is made as before."""
     data = small_3d_lift("up3d")
-    data["motion"] = dict(data["motion"], stand_up=True, stand_up_time_s=1.2)
-    prob = LiftProblem(task_from_dict(data), reference_subject())
-    plain = LiftProblem(task_from_dict(small_3d_lift("plain3d")), reference_subject())
-    lay = prob.layout
-    assert lay.nx == plain.layout.nx + N_CTRL * lay.n_splines + 1
-    upright = {prob.flavour.independent[j] for j in prob.stand_up.upright}
-    assert {"pelvis_tilt", "pelvis_list", "pelvis_rotation", "lumbar_flexion", "thoracic_rotation", "hip_flexion_r",
-            "knee_flexion_l", "ankle_dorsiflexion_r", "subtalar_inversion_l"} <= upright
-    assert not upright & {"pelvis_tx", "pelvis_ty", "pelvis_tz", "shoulder_flexion_r", "elbow_flexion_l",
-                          "forearm_pronation_r", "wrist_flexion_l"}
-    lbx, ubx = prob.bounds()
-    for j in range(lay.n):
-        k = lay.r_index(N_CTRL - 1, j)
-        assert (lbx[k] == ubx[k] == 0.0) == (j in prob.stand_up.upright)
-    assert lbx[lay.tr_index] == ubx[lay.tr_index] == 1.2
-    assert "stand_up0:strength_upper[hip_flexion_r]" in prob.build()[1]
+    data["motion"] = dict(data["motion"], stand_up=True)
+    with pytest.raises(LiftpinError) as err:
+        LiftProblem(task_from_dict(data), reference_subject())
+    assert "motion.stand_up" in str(err.value) and "full40" in str(err.value) and "kink" in str(err.value)
+    assert LiftProblem(task_from_dict(small_3d_lift("plain3d")), reference_subject()).stand_up is None
+
+
+def test_stand_up_layout_and_upright_end() -> None:
+    """``R`` and ``T_up`` follow the lift time; the last control point holds every rotation of the legs and
+    trunk at 0, not the arms (sagittal5 and sagittal10)."""
+    for model, upright in (("sagittal10", {"hip_flexion", "knee_flexion", "ankle_dorsiflexion", "spine_flexion"}),
+                           ("sagittal5", {"hip_flexion", "knee_flexion", "ankle_dorsiflexion"})):
+        data = small_2d_lift("up", study={"name": "up", "model": model})
+        data["motion"] = dict(data["motion"], stand_up=True, stand_up_time_s=1.2)
+        prob = LiftProblem(task_from_dict(data), reference_subject())
+        plain = LiftProblem(task_from_dict(small_2d_lift("plain", study={"name": "p", "model": model})),
+                            reference_subject())
+        lay = prob.layout
+        assert lay.nx == plain.layout.nx + N_CTRL * lay.n_splines + 1
+        assert {prob.flavour.independent[j] for j in prob.stand_up.upright} == upright
+        lbx, ubx = prob.bounds()
+        for j in range(lay.n):
+            k = lay.r_index(N_CTRL - 1, j)
+            assert (lbx[k] == ubx[k] == 0.0) == (j in prob.stand_up.upright)
+        assert lbx[lay.tr_index] == ubx[lay.tr_index] == 1.2
+        assert "stand_up0:strength_upper[hip_flexion]" in prob.build()[1]
 
 
 @pytest.fixture(scope="module")
@@ -147,3 +157,29 @@ def test_stand_up_csv_is_written_beside_the_lift(reference_with_stand_up, tmp_pa
     # both at rest: releasing the box takes its weight off the feet, and nothing else changes
     assert lift["grf_z_N"].iloc[-1] - up["grf_z_N"].iloc[0] == pytest.approx(sol.weight_N, rel=1e-6)
     assert json.loads(paths["result"].read_text())["stand_up"]["time_s"] == pytest.approx(sol.stand_up["time_s"])
+
+
+def test_independent_check_of_the_standing_up(reference_with_stand_up, tmp_path) -> None:
+    """``benchmarks/independent_checks.py`` on ``stand_up.csv`` (numeric Pinocchio on the committed URDF, no load
+    in the hands): the re-derived ground reaction matches the csv, the COP stays inside the foot and the toes carry
+    no more than their strength."""
+    import importlib.util
+    import sys
+
+    from liftpin.results import write_results
+
+    task, _, sol = reference_with_stand_up
+    write_results(sol, task, tmp_path / "subject8_2d")
+    sys.path.insert(0, str(REPO / "benchmarks"))
+    spec = importlib.util.spec_from_file_location("independent_checks", REPO / "benchmarks" / "independent_checks.py")
+    ic = importlib.util.module_from_spec(spec)
+    sys.modules.setdefault("independent_checks", ic)
+    spec.loader.exec_module(ic)
+    rows = {r.check: r for r in ic.check_case(tmp_path / "subject8_2d", "stand_up.csv")}
+    assert all(r.case == "subject8_2d (standing up)" for r in rows.values())
+    assert not [c for c in rows if c.startswith("box")]
+    ground = rows["re-derived ground reaction against the csv"].worst
+    assert float(ground.split()[1]) < 5e-3
+    assert float(rows["centre of pressure inside the foot"].worst.split()[0]) >= 0.0
+    toe = next(r for c, r in rows.items() if c.startswith("toe torque"))
+    assert float(toe.worst.split()[0]) <= float(toe.limit.split()[1]) + 1e-3

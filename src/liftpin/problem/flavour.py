@@ -280,7 +280,7 @@ class Flavour:
         for option, why in self.refused_options.items():
             section, key = option.split(".")
             value = getattr(getattr(task, section), key)
-            if value not in (None, {}, (), ""):
+            if value is not False and value not in (None, {}, (), ""):  # False: a switch left off
                 raise LiftpinError(f"{option} = {value!r} is not supported by the {self.name} model: {why}")
 
     # --- defined by the flavours ---------------------------------------------------------------------------------
