@@ -1,0 +1,102 @@
+"""The reference 2D predictions with the standing up after the set-down costed (``motion.stand_up``), beside the
+pipelines as they are (Eq. 9 of Zaman et al. 2021 / Eq. 1 of Ayoub 1998: nothing after t = T is costed).
+
+Variants of ``pipelines/subject8_2d.toml`` and ``pipelines/ayoub1998_sagittal5_16kg.toml``: the pipeline; with
+``stand_up = true`` and a free standing-up time (within 0.5-3 s); for ``subject8_2d`` also with the time fixed at
+1 s and at 2 s. Columns: the weight and lift time, the standing-up time, the effort integrals of the lift and of
+the standing up (``∫ Σ(τ/(τᵁ−τᴸ))² dt`` [s], the objective's integrand), and the joints at a range bound at t = T
+with liftpin's test of each (``liftpin.static_ends``: forced by the task, or the objective's choice, with the
+room inside the limit). The 3D flavour refuses ``stand_up`` (see ``problem/spatial.py``). No parameter is fitted
+to the experiment.
+
+Run: ``python benchmarks/stand_up.py [--no-readme]`` (a few minutes). Prints a markdown table and rewrites the
+README between ``<!-- stand_up:start -->`` and ``<!-- stand_up:end -->``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+from liftpin.exceptions import LiftpinError
+from liftpin.problem.splines import trapezoid_weights
+from liftpin.results import task_dict
+from liftpin.solve import predict
+from liftpin.task import LiftTask, load_task, task_from_dict
+from readme_blocks import tree_commit, write_block
+from sensitivity import EXPERIMENT_N
+
+REPO = Path(__file__).resolve().parents[1]
+VARIANTS: dict[str, list[tuple[str, dict]]] = {
+    "subject8_2d": [("the pipeline (Eq. 9)", {}), ("+ standing up, free time", {"stand_up": True}),
+                    ("+ standing up in 1 s", {"stand_up": True, "stand_up_time_s": 1.0}),
+                    ("+ standing up in 2 s", {"stand_up": True, "stand_up_time_s": 2.0})],
+    "ayoub1998_sagittal5_16kg": [("the pipeline (Eq. 1)", {}), ("+ standing up, free time", {"stand_up": True})],
+}
+
+
+def _variant(name: str, motion: dict) -> LiftTask:
+    data = task_dict(load_task(REPO / "pipelines" / f"{name}.toml"))
+    data.pop("source", None)
+    data["motion"].update(motion)
+    data["solver"]["progress"] = False
+    return task_from_dict(data)
+
+
+def _bounds(entries: list[dict]) -> str:
+    if not entries:
+        return "none"
+    out = []
+    for e in entries:
+        verdict = "not tested" if e["forced"] is None else ("forced" if e["forced"] else "choice")
+        room = "" if e.get("room_deg") is None else (f", {e['room_deg']:.0f}°{'+' if e['room_is_lower_bound'] else ''}"
+                                                    " of room")
+        out.append(f"{e['joint']} {e['angle_deg']:.1f}° ({verdict}{room})")
+    return ", ".join(out)
+
+
+def run() -> str:
+    rows = ["| case | variant | W [N] | vs experiment | T [s] | standing up [s] | ∫effort: lift / standing up [s] | "
+            "at a range bound at t = T | trusted | time |", "|---|---|---|---|---|---|---|---|---|---|"]
+    for name, variants in VARIANTS.items():
+        for label, motion in variants:
+            t0 = time.perf_counter()
+            try:
+                sol = predict(_variant(name, motion))
+            except LiftpinError as err:  # a variant that cannot be posed or solved is a row, not a crash
+                text = " ".join(str(err).split()).replace("|", "\\|")
+                rows.append(f"| `{name}` | {label} | - | - | - | - | - | - | NO: {text} | "
+                            f"{time.perf_counter() - t0:.0f} s |")
+                print(rows[-1], flush=True)
+                continue
+            trusted = sol.success
+            if not trusted:
+                sol.unseal()
+            lift = sol.lift_time_s * float(trapezoid_weights(sol.node_s) @ sol.node_trajectories["effort"].ravel())
+            up = sol.stand_up
+            vs = f"{100.0 * (sol.weight_N / EXPERIMENT_N - 1.0):+.1f} %" if name == "subject8_2d" else "-"
+            rows.append(f"| `{name}` | {label} | {sol.weight_N:.2f} | {vs} | {sol.lift_time_s:.3f} | "
+                        f"{'-' if up is None else format(up['time_s'], '.3f')} | {lift:.4f} / "
+                        f"{'-' if up is None else format(up['effort_integral'], '.4f')} | "
+                        f"{_bounds(sol.range_bounds['end'])} | {'yes' if trusted else 'NO: ' + sol.reason()} | "
+                        f"{time.perf_counter() - t0:.0f} s |")
+            print(rows[-1], flush=True)
+    return "\n".join(rows)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--no-readme", action="store_true", help="print only; leave README.md alone")
+    args = parser.parse_args()
+    commit = tree_commit()  # of the tree the predictions run on (taken before them)
+    table = run()
+    print()
+    print(table)
+    if not args.no_readme:
+        stamp = f"Generated by `python benchmarks/stand_up.py` at commit {commit} (this 2-core machine):"
+        write_block("stand_up", f"{stamp}\n\n{table}")
+
+
+if __name__ == "__main__":
+    main()
