@@ -214,11 +214,78 @@ def cmc_section(folder: Path = REPO / "export" / "subject8_2d") -> str:
     return "\n".join(lines)
 
 
+# The muscle-force paper ("Muscle force prediction in OpenSim using skeleton motion optimization results as input
+# data", Xiang lab; shared/papers/002): its text on Figs. 6-7 (CMC on its own 2D prediction, leg and spine models),
+# the range over the lift [N]; "–" where it gives no value. Not liftpin's numbers: shown beside them.
+PAPER_GROUPS = {"glutei": "3100-3400", "hamstrings": "no significant change", "quadriceps": "vasti ≈1600 initially",
+                "gastrocnemius_soleus": "–", "erector_spinae": "shown", "multifidus": "–",
+                "internal_oblique": "800-1200", "external_oblique": "–", "latissimus_dorsi": "415-430",
+                "rectus_abdominis": "–"}
+ALL_GROUPS = {**GROUPS, "erector_spinae": "erector spinae", "multifidus": "multifidus",
+              "internal_oblique": "internal oblique", "external_oblique": "external oblique",
+              "latissimus_dorsi": "latissimus dorsi", "rectus_abdominis": "rectus abdominis"}
+MUSCLE_RUNS = [("subject8_3d", "pose2sim", "so"), ("subject8_2d", "rajagopal2016", "so"),
+               ("subject8_2d", "rajagopal2016", "cmc"), ("subject8_2d", "gait10dof18musc", "so")]
+
+
+def muscles_section() -> str:
+    """The muscle-group table of every ``liftpin muscles`` result under ``export/`` (:data:`MUSCLE_RUNS`), beside
+    the paper's Figs. 6-7: right-side group sums (min-max over the lift, muscles counted, the largest muscle), the
+    L5/S1 (or ``back``) reaction, the pelvis residuals, the hip reserves and the run's size and time. A column
+    whose prediction is not the folder's current one says so."""
+    runs = []
+    for study, target, method in MUSCLE_RUNS:
+        path = REPO / "export" / study / f"muscles_{target}_{method}" / "summary.json"
+        if path.exists():
+            current = json.loads((REPO / "export" / study / "result.json").read_text())["weight_N"]
+            runs.append((study, target, method, json.loads(path.read_text()), current))
+    if not runs:
+        return "(no `liftpin muscles` result under export/: `make run` makes them when ../shared/ is present)"
+    head = ["", "paper (Figs. 6-7; CMC, 2D prediction, leg + spine models)"]
+    for study, target, method, d, current in runs:
+        stale = "" if abs(d["box_weight_N"] - current) < 1e-6 else f", an older prediction (now {current:.1f} N)"
+        head.append(f"{'3D' if study.endswith('3d') else '2D'} → {target} {method.upper()} (W = "
+                    f"{d['box_weight_N']:.1f} N, T = {d['lift_time_s']:.3f} s{stale})")
+    lines = ["Written by `python benchmarks/readme_results.py` from the `muscles_*/summary.json` of `export/"
+             "subject8_2d` and `export/subject8_3d` (right-side muscle groups, each the sum of its muscles' forces, "
+             "minimum to maximum over the lift [N]; muscles in the group, the largest one and its peak):", "",
+             "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for key, label in ALL_GROUPS.items():
+        cells = [label, PAPER_GROUPS[key]]
+        for *_, d, _ in runs:
+            g = d["muscle_groups_right"].get(key)
+            cells.append("" if g is None else f"{g['sum_min_N']:.0f}-{g['sum_max_N']:.0f} ({g['muscles']}; "
+                         f"{g['largest_muscle']} {g['largest_muscle_peak_N']:.0f})")
+        lines.append("| " + " | ".join(cells) + " |")
+
+    def row(label: str, paper: str, cell) -> None:
+        lines.append("| " + " | ".join([label, paper] + [cell(d) for *_, d, _ in runs]) + " |")
+
+    row("L5/S1 compression peak, AP shear peak [kN] (joint)", "–",
+        lambda d: f"{d['l5s1']['compression_peak_N'] / 1000:.2f}, {d['l5s1']['shear_ap_peak_abs_N'] / 1000:.2f} "
+                  f"(`{d['l5s1']['joint']}`)")
+    row("pelvis residual force RMS (% of body + box weight)", "–",
+        lambda d: f"{d['residual_force_rms_N']:.1f} N ({d['residual_force_rms_percent_of_body_plus_box_weight']:.1f}"
+                  " %)")
+    row("pelvis residual moment RMS", "–", lambda d: f"{d['residual_moment_rms_Nm']:.1f} N·m")
+    row("hip flexion reserve peak (/ ID peak), r / l", "–",
+        lambda d: " / ".join(f"{d['reserve_peak_Nm'][k]:.1f}" for k in ("hip_flexion_r", "hip_flexion_l")
+                             if k in d["reserve_peak_Nm"]) + " N·m ("
+        + " / ".join(f"{d['reserve_peak_ratio'][k]:.2f}" for k in ("hip_flexion_r", "hip_flexion_l")
+                     if k in d["reserve_peak_ratio"]) + ")")
+    row("time step, frames, solve + joint reaction time", "–",
+        lambda d: f"{d['time_step_s'] * 1000:.0f} ms, {d['frames']}, "
+                  f"{d['timings_s'].get('so_s', d['timings_s'].get('cmc_s', 0.0)):.0f} s + "
+                  f"{d['timings_s']['joint_reaction_s']:.0f} s")
+    return "\n".join(lines)
+
+
 def main() -> int:
-    for name in ("results", "cmc"):
-        read_block(name)  # both blocks present, or nothing is written
+    for name in ("results", "cmc", "muscles"):
+        read_block(name)  # every block present, or nothing is written
     write_block("results", section())
     write_block("cmc", cmc_section())
+    write_block("muscles", muscles_section())
     print("README.md results regenerated")
     return 0
 
