@@ -189,8 +189,8 @@ def _initial_guess_sagittal(prob: LiftProblem, weight_N: float, duration: float)
 
 def _initial_guess_spatial(prob: LiftProblem, progress: bool) -> np.ndarray:
     """The sagittal10 prediction of the same task (node-only), its sagittal angles on both sides (the 2D spine
-    angle to the lumbar joint), shoulders abducted, an even split of the ground reaction; with a standing-up
-    phase, the 2D standing up mapped the same way."""
+    angle to the lumbar joint), shoulders abducted, an even split of the ground reaction (3D has no standing-up
+    phase: ``motion.stand_up`` is refused there)."""
     task = prob.task
     task2 = dataclasses.replace(task, study=dataclasses.replace(task.study, model="sagittal10"),
                                 solver=dataclasses.replace(task.solver, progress=False, refine=False),
@@ -204,28 +204,21 @@ def _initial_guess_spatial(prob: LiftProblem, progress: bool) -> np.ndarray:
     from liftpin.problem.splines import basis
 
     lay, fl = prob.layout, prob.flavour
+    b = basis(lay.n_ctrl, tr["s"]).values
     x0 = np.zeros(lay.nx)
-    phases = [(tr, lay.n_ctrl, lay.p_index)]
-    if prob.stand_up is not None:  # the 2D standing up, on the 3D standing-up spline
-        from liftpin.problem.stand_up import N_CTRL
-
-        phases.append((sol2.stand_up_trajectories, N_CTRL, lay.r_index))
-        x0[lay.tr_index] = sol2.stand_up["time_s"]
-    for traj, n_ctrl, index in phases:
-        b = basis(n_ctrl, traj["s"]).values
-        for j, name in enumerate(fl.independent):
-            kind = name.removesuffix("_r").removesuffix("_l")
-            source = {"lumbar_flexion": "spine_flexion"}.get(name, kind)
-            if source in sol2.joint_names:
-                target = sol2.column(source, traj)
-            elif kind == "shoulder_abduction":
-                target = np.full(len(b), INITIAL_ABDUCTION_RAD)
-            else:
-                target = np.zeros(len(b))
-            ctrl = np.linalg.lstsq(b, target, rcond=None)[0]
-            ctrl[:3], ctrl[-3:] = target[0], target[-1]  # keep the static start and end
-            for i in range(n_ctrl):
-                x0[index(i, j)] = ctrl[i]
+    for j, name in enumerate(fl.independent):
+        kind = name.removesuffix("_r").removesuffix("_l")
+        source = {"lumbar_flexion": "spine_flexion"}.get(name, kind)
+        if source in sol2.joint_names:
+            target = sol2.column(source)
+        elif kind == "shoulder_abduction":
+            target = np.full(len(b), INITIAL_ABDUCTION_RAD)
+        else:
+            target = np.zeros(len(b))
+        ctrl = np.linalg.lstsq(b, target, rcond=None)[0]
+        ctrl[:3], ctrl[-3:] = target[0], target[-1]  # keep the static start and end
+        for i in range(lay.n_ctrl):
+            x0[lay.p_index(i, j)] = ctrl[i]
     x0[lay.load_index] = sol2.weight_N / 2 / WEIGHT_SCALE_N
     x0[lay.t_index] = sol2.lift_time_s
     lbx, ubx = prob.bounds()
@@ -526,10 +519,10 @@ def _solution(prob: LiftProblem, built, runs: list[SolverRun], norm: dict, failu
     check["beyond_tolerance"] = [v.name for v in between]
     stand_up = None
     if prob.stand_up is not None:  # its own check grid: held to the same tolerances, not refined
-        stand_up = prob.stand_up.summary(final.x)
+        check_up = prob.stand_up.check(final.x)
+        stand_up = prob.stand_up.summary(final.x, check_up)
         if task.solver.refine:
-            viol = sorted(viol + [Violation(*v) for v in prob.stand_up.check(final.x)["beyond_tolerance"]],
-                          key=lambda v: -v.amount)
+            viol = sorted(viol + [Violation(*v) for v in check_up["beyond_tolerance"]], key=lambda v: -v.amount)
     max_v = float(np.max(np.maximum(built.lbg - g, 0) + np.maximum(g - built.ubg, 0), initial=0.0))
     max_v = max([max_v] + [v.amount for v in viol])
     check.update({"constraint_only_nodes": len(prob.extra_s) + len(prob.pinned_s), "refinements": rounds,
@@ -580,9 +573,10 @@ def solution_from_vector(task: LiftTask, subject: Subject, x: np.ndarray) -> Sol
         lb_up, ub_up = up.bounds()
         labels_up = [f"{lab}:{nm}" for lab in up.labels for nm in prob.node_names]
         viol += violations(g_up.ravel(order="F"), lb_up.ravel(order="F"), ub_up.ravel(order="F"), labels_up, 1e-4)
-        stand_up = up.summary(x)
+        check_up = up.check(x)
+        stand_up = up.summary(x, check_up)
         if task.solver.refine:
-            between += [Violation(*v) for v in up.check(x)["beyond_tolerance"]]
+            between += [Violation(*v) for v in check_up["beyond_tolerance"]]
     run = SolverRun("read back", "Solve_Succeeded" if not viol else "Read_Back_Violated", 0, 0.0, float("nan"), x,
                     np.zeros(0))
     x = np.asarray(x, dtype=float)

@@ -280,26 +280,33 @@ class LiftProblem:
 
     def node_maps(self) -> tuple[sparse.csc_matrix, np.ndarray, sparse.csc_matrix]:
         """``z_k = A_k x + b_k + E_k p`` for every node, stacked node-major."""
-        lay, sp, fl = self.layout, self.spline, self.flavour
+        return self.spline_node_maps(self.spline, self.layout.p_index, self.layout.t_index, loads=True)
+
+    def spline_node_maps(self, sp: SplineBasis, index, time_index: int,
+                         loads: bool) -> tuple[sparse.csc_matrix, np.ndarray, sparse.csc_matrix]:
+        """The node maps of a spline phase: at the nodes of ``sp``, the joints and channels of the control points
+        ``index(i, j)``, the hand loads (``loads``; else 0), the duration ``x[time_index]`` [s] and the effort
+        weight ``p[0]``; stacked node-major. The lift (:meth:`node_maps`) and the standing up share it."""
+        lay, fl = self.layout, self.flavour
         nz, n = fl.nz, fl.n
         rows, cols, vals = [], [], []
         e_rows = []
         for k in range(sp.n_nodes):
             base = k * nz
-            r, c, v = node_entries(sp, k, n, base, lay.p_index)
+            r, c, v = node_entries(sp, k, n, base, index)
             rows, cols, vals = rows + r, cols + c, vals + v
             for ch in range(lay.n_channels):
                 for i in np.nonzero(sp.values[k])[0]:
                     rows.append(base + 3 * n + ch)
-                    cols.append(lay.p_index(int(i), n + ch))
+                    cols.append(index(int(i), n + ch))
                     vals.append(CHANNEL_SCALE * float(sp.values[k, i]))
             off = base + 3 * n + lay.n_channels
-            for w, col in enumerate(lay.load_index):
+            for w, col in enumerate(lay.load_index if loads else []):
                 rows.append(off + w)
                 cols.append(col)
                 vals.append(WEIGHT_SCALE_N)
             rows.append(off + lay.n_loads)
-            cols.append(lay.t_index)
+            cols.append(time_index)
             vals.append(1.0)
             e_rows.append(off + lay.n_loads + 1)
         shape = (sp.n_nodes * nz, lay.nx)
@@ -313,12 +320,18 @@ class LiftProblem:
     def node_inputs(self, x: np.ndarray, s: np.ndarray, c_effort: float = 1.0) -> np.ndarray:
         """Node inputs ``z`` [nz x len(s)] of the decision vector ``x`` at normalised times ``s``."""
         lay = self.layout
-        ctrl = lay.control_points(x)
-        b = basis(lay.n_ctrl, s)
+        return self.spline_node_inputs(lay.control_points(x), s, lay.loads_N(x), float(x[lay.t_index]), c_effort)
+
+    def spline_node_inputs(self, ctrl: np.ndarray, s: np.ndarray, loads_N: np.ndarray, duration: float,  # noqa: N803
+                           c_effort: float = 1.0) -> np.ndarray:
+        """Node inputs ``z`` [nz x len(s)] of a spline phase with control points ``ctrl`` [points x splines] at its
+        normalised times ``s``, hand loads ``loads_N`` [N] and ``duration`` [s] (the lift and the standing up)."""
+        lay = self.layout
+        b = basis(len(ctrl), s)
         m = len(b.s)
         joints, channels = ctrl[:, : lay.n], ctrl[:, lay.n:]
         zs = np.hstack([b.values @ joints, b.d1 @ joints, b.d2 @ joints, CHANNEL_SCALE * (b.values @ channels),
-                        np.tile(lay.loads_N(x), (m, 1)), np.full((m, 1), x[lay.t_index]), np.full((m, 1), c_effort),
+                        np.tile(loads_N, (m, 1)), np.full((m, 1), duration), np.full((m, 1), c_effort),
                         np.tile(self.flavour.params.values, (m, 1))])
         return zs.T
 
@@ -629,9 +642,14 @@ class LiftProblem:
         """Every report quantity of ``x`` at normalised times ``s`` (arrays with time along axis 0), plus
         ``time`` [s] and ``s``."""
         s = np.asarray(s, dtype=float)
+        return self.report_at(self.node_inputs(x, s), s * float(x[self.layout.t_index]), s)
+
+    def report_at(self, z: np.ndarray, time: np.ndarray, s: np.ndarray) -> dict[str, np.ndarray]:
+        """Every report quantity of the node inputs ``z`` [nz x len(s)] (arrays with time along axis 0), plus
+        ``time`` [s] and ``s``."""
         fn = self.report_function().map(len(s))
-        outs = fn(self.node_inputs(x, s))
-        traj = {"time": s * float(x[self.layout.t_index]), "s": s}
+        outs = fn(z)
+        traj = {"time": time, "s": s}
         for name, value in zip(fn.name_out(), outs, strict=True):
             arr = np.array(value)
             if arr.shape[1] == len(s):

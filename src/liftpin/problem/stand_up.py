@@ -27,7 +27,7 @@ import numpy as np
 from scipy import sparse
 
 from liftpin.problem.blocks import Block
-from liftpin.problem.splines import basis, node_entries, trapezoid_weights
+from liftpin.problem.splines import basis, trapezoid_weights
 
 if TYPE_CHECKING:
     from liftpin.problem.lift_problem import LiftProblem
@@ -53,7 +53,6 @@ class StandUp:
         self.upright = [k for k, name in enumerate(fl.independent)
                         if joints[name].kind == "revolute" and not name.startswith(ARM_PREFIXES)]
         self.held = np.array([b not in BOX_BLOCKS for b in prob._row_block])
-        self.translations = [k for k, name in enumerate(fl.independent) if joints[name].kind != "revolute"]
 
     # --- the node grid --------------------------------------------------------------------------------------
     @property
@@ -61,55 +60,23 @@ class StandUp:
         return [f"stand_up{k}" for k in range(N_NODES)]
 
     def node_maps(self) -> tuple[sparse.csc_matrix, np.ndarray, sparse.csc_matrix]:
-        """``z_k = A_k x + b_k + E_k p`` of the phase's nodes, as :meth:`LiftProblem.node_maps`: the joints and
-        channels of ``R``, no hand load, the duration ``T_up`` and the effort weight ``p[0]``."""
-        prob = self.prob
-        lay, fl, sp = prob.layout, prob.flavour, self.basis
-        from liftpin.problem.lift_problem import CHANNEL_SCALE
-
-        nz, n = fl.nz, fl.n
-        rows, cols, vals, e_rows = [], [], [], []
-        for k in range(N_NODES):
-            base = k * nz
-            r, c, v = node_entries(sp, k, n, base, lay.r_index)
-            rows, cols, vals = rows + r, cols + c, vals + v
-            for ch in range(lay.n_channels):
-                for i in np.nonzero(sp.values[k])[0]:
-                    rows.append(base + 3 * n + ch)
-                    cols.append(lay.r_index(int(i), n + ch))
-                    vals.append(CHANNEL_SCALE * float(sp.values[k, i]))
-            off = base + 3 * n + lay.n_channels + lay.n_loads  # the hand loads stay 0
-            rows.append(off)
-            cols.append(lay.tr_index)
-            vals.append(1.0)
-            e_rows.append(off + 1)
-        shape = (N_NODES * nz, lay.nx)
-        a = sparse.csc_matrix((vals, (rows, cols)), shape=shape)
-        e = sparse.csc_matrix((np.ones(len(e_rows)), (e_rows, np.zeros(len(e_rows), int))), shape=(shape[0], 2))
-        b = np.zeros((N_NODES, nz))
-        b[:, fl.nz_variables:] = fl.params.values
-        return a, b.ravel(), e
+        """``z_k = A_k x + b_k + E_k p`` of the phase's nodes (:meth:`LiftProblem.spline_node_maps`): the joints
+        and channels of ``R``, no hand load, the duration ``T_up`` and the effort weight ``p[0]``."""
+        lay = self.prob.layout
+        return self.prob.spline_node_maps(self.basis, lay.r_index, lay.tr_index, loads=False)
 
     def bounds(self) -> tuple[np.ndarray, np.ndarray]:
         """Node bounds [rows x N_NODES]: the lift's at t = T (with node margins) for the body's rows, free for
         the box's."""
-        lb, ub = (np.repeat(v, N_NODES, axis=1) for v in self.prob.bounds_at(np.array([1.0])))
+        lb, ub = self.prob.bounds_at(np.ones(N_NODES))
         lb[~self.held], ub[~self.held] = -np.inf, np.inf
         return lb, ub
 
     def node_inputs(self, x: np.ndarray, s: np.ndarray, c_effort: float = 1.0) -> np.ndarray:
-        """Node inputs ``z`` [nz x len(s)] of the phase at its normalised times ``s``."""
-        from liftpin.problem.lift_problem import CHANNEL_SCALE
-
-        lay, fl = self.prob.layout, self.prob.flavour
-        ctrl = lay.return_points(x)
-        b = basis(N_CTRL, np.asarray(s, dtype=float))
-        m = len(b.s)
-        joints, channels = ctrl[:, : lay.n], ctrl[:, lay.n:]
-        zs = np.hstack([b.values @ joints, b.d1 @ joints, b.d2 @ joints, CHANNEL_SCALE * (b.values @ channels),
-                        np.zeros((m, lay.n_loads)), np.full((m, 1), x[lay.tr_index]), np.full((m, 1), c_effort),
-                        np.tile(fl.params.values, (m, 1))])
-        return zs.T
+        """Node inputs ``z`` [nz x len(s)] of the phase at its normalised times ``s`` (no hand load)."""
+        lay = self.prob.layout
+        return self.prob.spline_node_inputs(lay.return_points(x), np.asarray(s, dtype=float),
+                                            np.zeros(lay.n_loads), float(x[lay.tr_index]), c_effort)
 
     # --- global rows and variable bounds --------------------------------------------------------------------
     def global_blocks(self, x: ca.SX) -> list[Block]:
@@ -140,14 +107,13 @@ class StandUp:
 
     def initial(self, x0: np.ndarray) -> np.ndarray:
         """``x0`` with the phase filled in: a ramp from its set-down posture to the same posture with the upright
-        joints and the translations at 0 (the neutral standing posture), the channels held at their set-down
-        values, ``T_up`` the fixed time or the middle of its bounds."""
+        joints at 0, the channels held at their set-down values, ``T_up`` the fixed time or the middle of its
+        bounds."""
         lay, mo = self.prob.layout, self.prob.task.motion
         x0 = np.array(x0, dtype=float)
         last = lay.control_points(x0)[-1]
         target = last.copy()
         target[self.upright] = 0.0
-        target[self.translations] = 0.0  # where the neutral posture stands on the feet's places
         ramp = np.clip((np.arange(N_CTRL) - 2) / (N_CTRL - 5), 0.0, 1.0)
         for j in range(lay.n_splines):
             for i in range(N_CTRL):
@@ -162,11 +128,10 @@ class StandUp:
         beyond their block's tolerance, as ``(name, value, lower, upper)`` at their worst sample."""
         prob = self.prob
         s = np.linspace(0.0, 1.0, CHECK_SAMPLES)
+        at_end = np.ones(len(s))  # the lift's bounds at t = T hold throughout
         g = np.array(prob.node_function.map(len(s))(self.node_inputs(x, s))[0])
-        lb, ub = (np.repeat(v, len(s), axis=1) for v in prob.bounds_at(np.array([1.0]), margins=False))
-        with np.errstate(invalid="ignore"):
-            excess = np.maximum(np.maximum(lb - g, g - ub), 0.0)
-        excess = np.where(np.isnan(g), np.inf, excess)
+        lb, ub = prob.bounds_at(at_end, margins=False)
+        excess = np.maximum(prob.margin_of(g, at_end), 0.0)
         excess[~self.held] = 0.0
         per_block: dict[str, float] = {}
         for i, block in enumerate(prob._row_block):
@@ -183,26 +148,18 @@ class StandUp:
     def sample(self, x: np.ndarray, s: np.ndarray) -> dict[str, np.ndarray]:
         """Every report quantity of the phase at its normalised times ``s`` (as :meth:`LiftProblem.sample`),
         with ``time`` [s] counted from the start of the lift (``T + s·T_up``) and ``s``."""
-        prob = self.prob
+        lay = self.prob.layout
         s = np.asarray(s, dtype=float)
-        fn = prob.report_function().map(len(s))
-        outs = fn(self.node_inputs(x, s))
-        lay = prob.layout
-        out = {"time": float(x[lay.t_index]) + s * float(x[lay.tr_index]), "s": s}
-        for name, value in zip(fn.name_out(), outs, strict=True):
-            arr = np.array(value)
-            out[name] = arr.T if arr.shape[1] == len(s) else arr.reshape(arr.shape[0], len(s), -1).transpose(1, 0, 2)
-        return out
+        return self.prob.report_at(self.node_inputs(x, s), float(x[lay.t_index]) + s * float(x[lay.tr_index]), s)
 
-    def summary(self, x: np.ndarray) -> dict[str, object]:
+    def summary(self, x: np.ndarray, check: dict[str, object]) -> dict[str, object]:
         """The phase in numbers: its time [s], its effort integral ``∫ effort dt`` [s] (the lift's integrand),
-        the posture it ends in [rad], and its between-node check."""
+        the posture it ends in [rad], and its between-node check (:meth:`check` of ``x``)."""
         prob = self.prob
         lay = prob.layout
         z = self.node_inputs(x, self.s)
         effort = np.array(prob.node_function.map(N_NODES)(z)[1]).ravel()  # T_up · effort at each node
         end = lay.return_points(x)[-1, : lay.n]
-        check = self.check(x)
         return {"time_s": float(x[lay.tr_index]), "effort_integral": float(self.weights @ effort),
                 "end_posture_rad": dict(zip(prob.flavour.independent, map(float, end), strict=True)),
                 "upright_joints": [prob.flavour.independent[j] for j in self.upright],
