@@ -34,7 +34,7 @@ def _toe_check(folder: Path, result: dict) -> str:
     the foot may turn within its ±2 mm band, and the MTP axis turns with it), as ``independent_checks.py`` does."""
     import pinocchio as pin
 
-    from independent_checks import ahead_of_mtp_m
+    from independent_checks import ahead_of_mtp_m, csv_states
     from liftpin.model import load_model
     from liftpin.strength import mtp_flexor_strength
     from liftpin.subject import load_subject
@@ -49,12 +49,7 @@ def _toe_check(folder: Path, result: dict) -> str:
         return "- toes: this model has no ball-of-foot frame (no toe joint);"
     limit = mtp_flexor_strength(subject) * (1.0 if sides != [""] else 2.0)  # 2D: both feet together
     need = dict.fromkeys(sides, 0.0)
-    for k in range(len(table)):
-        q = np.zeros(model.nq)
-        for name in model.names[1:]:
-            value = table[f"q_{name}"].iloc[k]
-            q[model.joints[model.getJointId(name)].idx_q] = value if name.startswith(
-                ("pelvis_tx", "pelvis_ty", "pelvis_tz")) else np.radians(value)
+    for k, (q, _, _) in enumerate(csv_states(model, table)):
         pin.framesForwardKinematics(model, data, q)
         for side in sides:
             pre, suffix = (f"{side}_", f"_{side}") if side else ("", "")
