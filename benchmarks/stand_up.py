@@ -7,8 +7,8 @@ Variants of ``pipelines/subject8_2d.toml`` and ``pipelines/ayoub1998_sagittal5_1
 the standing up (``∫ Σ(τ/(τᵁ−τᴸ))² dt`` [s], the objective's integrand), and the joints at a range bound at t = T
 with liftpin's test of each (``liftpin.static_ends``: forced by the task, or the objective's choice, with the
 room inside the limit). The 3D flavour refuses ``stand_up`` (see ``problem/spatial.py``). No parameter is fitted
-to the experiment. Then the 2D reference from six initial guesses, with and without the standing up, each
-optimum's objective under one normalisation, so that the local optima of a variant compare.
+to the experiment. Then the 2D reference from six initial guesses with liftpin's multi-start (one Eq. 9
+normalisation for all starts, the lowest clean objective kept), with and without the standing up.
 
 Run: ``python benchmarks/stand_up.py [--no-readme]`` (a few minutes). Prints a markdown table and rewrites the
 README between ``<!-- stand_up:start -->`` and ``<!-- stand_up:end -->``.
@@ -20,13 +20,10 @@ import argparse
 import time
 from pathlib import Path
 
-import numpy as np
-
 from liftpin.exceptions import LiftpinError
 from liftpin.problem.splines import trapezoid_weights
 from liftpin.results import task_dict
 from liftpin.solve import predict
-from liftpin.subject import load_subject
 from liftpin.task import LiftTask, load_task, task_from_dict
 from readme_blocks import tree_commit, write_block
 from sensitivity import EXPERIMENT_N
@@ -40,10 +37,11 @@ VARIANTS: dict[str, list[tuple[str, dict]]] = {
 }
 
 
-def _variant(name: str, motion: dict) -> LiftTask:
+def _variant(name: str, motion: dict, solver: dict | None = None) -> LiftTask:
     data = task_dict(load_task(REPO / "pipelines" / f"{name}.toml"))
     data.pop("source", None)
     data["motion"].update(motion)
+    data["solver"].update(solver or {})
     data["solver"]["progress"] = False
     return task_from_dict(data)
 
@@ -89,54 +87,43 @@ def run() -> str:
     return "\n".join(rows)
 
 
-STARTS = [(w0, t0) for w0 in (50.0, 150.0) for t0 in (1.0, 1.5, 2.0)]  # initial-guess weight [N], lift time [s]
+START_WEIGHTS_N, START_TIMES_S = (50.0, 150.0), (1.0, 1.5, 2.0)  # the six starts: W0 [N] × T0 [s]
 
 
 def starts() -> str:
-    """``subject8_2d`` from the initial guesses of :data:`STARTS` (``liftpin.solve.initial_guess``, passed as
-    ``start``), as the pipeline and with a free standing-up time: each optimum's weight, times, effort (lift +
-    standing up) and objective under one normalisation, that of the pipeline's own start (50 N, 1.5 s) of the same
-    variant, so that the optima of a variant compare (each run normalises Eq. 9 by its own runs A and B)."""
-    import math
-
-    from liftpin.problem.lift_problem import LOG_OFFSET_N, LiftProblem
-    from liftpin.solve import initial_guess
-
-    rows = ["| variant | start: W₀ [N], T₀ [s] | W [N] | T [s] | standing up [s] | effort [s] | J (common "
-            "normalisation) | spine at T [°] | at a range bound at t = T | trusted |", "|---|---|---|---|---|---|---|"
-            "---|---|---|"]
+    """``subject8_2d`` from six initial guesses (``solver.initial_weights_N`` × ``solver.initial_lift_times_s``,
+    :data:`START_WEIGHTS_N` × :data:`START_TIMES_S`), as the pipeline and with a free standing-up time: liftpin's
+    multi-start normalises Eq. 9 by the best runs A and B over the starts, so that the starts' objectives
+    compare; one row per start (its C run's weight, lift time and objective), the kept one with its joints at a
+    range bound at t = T."""
+    rows = ["| variant | start: W₀ [N], T₀ [s] | W [N] | T [s] | J (one normalisation) | clean | kept: at a range "
+            "bound at t = T |", "|---|---|---|---|---|---|---|"]
     for label, motion in (("the pipeline (Eq. 9)", {}), ("+ standing up, free time", {"stand_up": True})):
-        task = _variant("subject8_2d", motion)
-        prob = LiftProblem(task, load_subject(task.study.subject))
-        lbx, ubx = prob.bounds()
-        found = []
-        for w0, t0 in STARTS:
-            try:
-                x0 = np.clip(initial_guess(prob, w0, t0, False), lbx, ubx)
-                sol = predict(task, start=x0)
-            except LiftpinError as err:
-                found.append((w0, t0, None, " ".join(str(err).split())[:120]))
+        task = _variant("subject8_2d", motion, {"initial_weights_N": list(START_WEIGHTS_N),
+                                                "initial_lift_times_s": list(START_TIMES_S)})
+        t0 = time.perf_counter()
+        sol = predict(task)
+        elapsed = time.perf_counter() - t0
+        trusted = sol.success
+        if not trusted:
+            sol.unseal()
+        for s in sol.starts:
+            start = f"{s['initial_weight_N']:.0f}, {s['initial_lift_time_s']:.1f}"
+            if s.get("error") or s["weight_N"] is None:
+                why = s.get("error") or "no run C (its run B failed)"
+                rows.append(f"| {label} | {start} | - | - | - | NO: {why} | - |")
                 continue
-            trusted = sol.success
-            if not trusted:
-                sol.unseal()
-            effort = sol.lift_time_s * float(trapezoid_weights(sol.node_s) @ sol.node_trajectories["effort"].ravel())
-            effort += sol.stand_up["effort_integral"] if sol.stand_up else 0.0
-            found.append((w0, t0, sol, (trusted, effort)))
-            print(label, w0, t0, f"{sol.weight_N:.2f}", flush=True)
-        ref = next(s for w0, t0, s, _ in found if (w0, t0) == (50.0, 1.5) and s is not None)
-        c_e, c_w = ref.normalization["c_effort"], ref.normalization["c_weight"]
-        for w0, t0, sol, info in found:
-            if sol is None:
-                rows.append(f"| {label} | {w0:.0f}, {t0:.1f} | - | - | - | - | - | - | - | NO: {info} |")
-                continue
-            trusted, effort = info
-            j = c_e * effort - c_w * math.log(sol.weight_N + LOG_OFFSET_N)
-            spine = math.degrees(float(sol.column("spine_flexion")[-1]))
-            up = "-" if sol.stand_up is None else f"{sol.stand_up['time_s']:.3f}"
-            rows.append(f"| {label} | {w0:.0f}, {t0:.1f} | {sol.weight_N:.2f} | {sol.lift_time_s:.3f} | {up} | "
-                        f"{effort:.4f} | {j:.5f} | {spine:.1f} | {_bounds(sol.range_bounds['end'])} | "
-                        f"{'yes' if trusted else 'NO: ' + sol.reason()} |")
+            kept = "-"
+            if s["kept"]:
+                verdict = "yes" if trusted else "NO: " + sol.reason()
+                kept = (f"{_bounds(sol.range_bounds['end'])} (trusted: {verdict}; {len(sol.starts)} starts in "
+                        f"{elapsed / 60:.1f} min)")
+            rows.append(f"| {label} | {start} | {s['weight_N']:.2f} | {s['lift_time_s']:.3f} | {s['objective']:.5f} | "
+                        f"{'yes' if s['clean'] else 'no'} | {kept} |")
+        norm = sol.normalization
+        rows.append(f"| {label} | normalisation | A from {norm.get('A_from')}, B from {norm.get('B_from')} "
+                    "| | | | |")
+        print("\n".join(rows[-len(sol.starts) - 1:]), flush=True)
     return "\n".join(rows)
 
 
@@ -153,9 +140,9 @@ def main() -> None:
     print(by_start)
     if not args.no_readme:
         stamp = f"Generated by `python benchmarks/stand_up.py` at commit {commit} (this 2-core machine):"
-        write_block("stand_up", f"{stamp}\n\n{table}\n\nThe 2D reference from six initial guesses (J: "
-                    f"Eq. 9 with the normalisation of the 50 N, 1.5 s start of the same variant, lower is better):"
-                    f"\n\n{by_start}")
+        write_block("stand_up", f"{stamp}\n\n{table}\n\nThe 2D reference from six initial guesses "
+                    "(`solver.initial_weights_N = [50, 150]`, `solver.initial_lift_times_s = [1, 1.5, 2]`; J: Eq. 9 "
+                    f"under the normalisation shared by the starts, lower is better):\n\n{by_start}")
 
 
 if __name__ == "__main__":

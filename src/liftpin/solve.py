@@ -8,7 +8,9 @@ refinement, the Eq. 9 normalisation.
   the single-objective optima (Marler & Arora's utopia/nadir scaling): run A minimises effort alone (W goes to its
   lower bound), run B maximises log(W + 10) alone (with a 1e-3 effort tie-break so that the motion is defined);
   then ``N[E] = (E - E_A)/(E_B - E_A)``, ``N[log] = (log(W+10) - log(W_A+10))/(log(W_B+10) - log(W_A+10))``, and
-  run C solves Eq. 9 from B's solution.
+  run C solves Eq. 9 from B's solution. From several starts (``solver.initial_weights_N`` ×
+  ``solver.initial_lift_times_s``) A and B run from each, the best A and B normalise, C runs from each B and the
+  lowest clean objective is kept (:func:`_best_start_max_weight`).
 
 After every run each node constraint is checked between the nodes (:class:`Refiner`) and, where it fails, the run
 is repeated with constraint-only nodes at the peaks. Initial guess: sagittal, static postures at the start and
@@ -37,7 +39,7 @@ from liftpin.problem.lift_problem import LOG_OFFSET_N, WEIGHT_SCALE_N, LiftProbl
 from liftpin.solution import Solution, SolverRun, Violation, violations
 from liftpin.static_ends import least_static_effort_end, range_bounds
 from liftpin.subject import Subject, load_subject
-from liftpin.task import LiftTask
+from liftpin.task import DEFAULT_INITIAL_LIFT_TIMES_S, DEFAULT_INITIAL_WEIGHT_N, LiftTask
 
 TIE_BREAK = 1e-3
 # a constraint row is reported active when it is within ACTIVE_TOL of a bound (rows are normalised: 1e-4 relative
@@ -325,8 +327,8 @@ def solve_sequence(built, x0: np.ndarray | list[tuple[float, np.ndarray]], lbx: 
     runs: list[SolverRun] = []
     task = prob.task
     if isinstance(x0, list):
-        if task.objective.kind != "min_effort":
-            raise ValueError("several starts are for min_effort only")
+        if task.objective.kind == "max_weight":
+            return _best_start_max_weight(built, x0, lbx, ubx, prob, log, refine)
         return _best_start(built, x0, lbx, ubx, prob, log, refine)
 
     def step(label: str, start: np.ndarray, p: list[float]) -> SolverRun:
@@ -365,7 +367,7 @@ def solve_sequence(built, x0: np.ndarray | list[tuple[float, np.ndarray]], lbx: 
     return runs, norm, built, None
 
 
-def _best_start(built, starts: list[tuple[float, np.ndarray]], lbx: np.ndarray, ubx: np.ndarray,
+def _best_start(built, starts: list[tuple[float, float, np.ndarray]], lbx: np.ndarray, ubx: np.ndarray,
                 prob: LiftProblem, log: RunLog, refine: Refiner | None
                 ) -> tuple[list[SolverRun], dict, object, str | None]:
     """``min_effort`` from each start (``solver.initial_lift_times_s``), each on the initial grid with its own
@@ -375,16 +377,32 @@ def _best_start(built, starts: list[tuple[float, np.ndarray]], lbx: np.ndarray, 
     its initial lift time, objective, final lift time, whether it was clean, and which one was kept."""
     grid0, built0 = dict(prob.extra), built
     tried = []
-    for k, (t0, x0) in enumerate(starts):
+    for _w0, t0, x0 in starts:
         prob.set_constraint_times(grid0)
         mine, built_k = _run_refined(f"min effort from T0 = {t0:g} s", built0, x0, [1.0, 0.0], lbx, ubx, log,
                                      refine)
-        final = mine[-1]
-        clean = final.converged and not prob.refinement_times(final.x)
-        tried.append({"key": (not clean, final.objective if np.isfinite(final.objective) else np.inf, k),
-                      "runs": mine, "grid": dict(prob.extra), "built": built_k,
-                      "summary": {"initial_lift_time_s": t0, "objective": final.objective,
-                                  "lift_time_s": float(final.x[prob.layout.t_index]), "clean": clean}})
+        tried.append(_finished_start(prob, mine, built_k, {"initial_lift_time_s": t0}))
+    best = _keep_best(prob, tried)
+    log.note("starts (initial lift time -> objective): " + ", ".join(
+        f"{c['summary']['initial_lift_time_s']:g} s -> {c['summary']['objective']:.6g}"
+        f"{'' if c['summary']['clean'] else ' (not clean)'}{' kept' if c is best else ''}" for c in tried))
+    return _ordered_runs(tried, best), {"starts": [c["summary"] for c in tried]}, best["built"], None
+
+
+def _finished_start(prob: LiftProblem, runs: list[SolverRun], built, summary: dict) -> dict:
+    """One start's record: its runs, grid and built problem, and its summary completed with the last run's
+    objective, lift time [s] and whether it converged clean on the check grid."""
+    final = runs[-1]
+    clean = bool(final.converged and not prob.refinement_times(final.x))
+    summary.update({"objective": final.objective, "lift_time_s": float(final.x[prob.layout.t_index]),
+                    "clean": clean})
+    return {"key": (not clean, final.objective if np.isfinite(final.objective) else np.inf),
+            "runs": runs, "grid": dict(prob.extra), "built": built, "summary": summary}
+
+
+def _keep_best(prob: LiftProblem, tried: list[dict]) -> dict:
+    """The start with the lowest key (clean first, then the objective; the first start on a tie), marked kept,
+    its grid restored; the runs of the others marked superseded."""
     best = min(tried, key=lambda c: c["key"])
     for c in tried:
         c["summary"]["kept"] = c is best
@@ -392,11 +410,101 @@ def _best_start(built, starts: list[tuple[float, np.ndarray]], lbx: np.ndarray, 
             for r in c["runs"]:
                 r.superseded = True
     prob.set_constraint_times(best["grid"])
-    ordered = [r for c in tried if c is not best for r in c["runs"]] + best["runs"]
-    log.note("starts (initial lift time -> objective): " + ", ".join(
-        f"{c['summary']['initial_lift_time_s']:g} s -> {c['summary']['objective']:.6g}"
-        f"{'' if c['summary']['clean'] else ' (not clean)'}{' kept' if c is best else ''}" for c in tried))
-    return ordered, {"starts": [c["summary"] for c in tried]}, best["built"], None
+    return best
+
+
+def _ordered_runs(tried: list[dict], best: dict) -> list[SolverRun]:
+    """Every start's runs, the kept start's last (the solution is the last run)."""
+    return [r for c in tried if c is not best for r in c["runs"]] + best["runs"]
+
+
+def _best_start_max_weight(built, starts: list[tuple[float, float, np.ndarray]], lbx: np.ndarray,
+                           ubx: np.ndarray, prob: LiftProblem, log: RunLog, refine: Refiner | None
+                           ) -> tuple[list[SolverRun], dict, object, str | None]:
+    """``max_weight`` from several starts (``solver.initial_weights_N`` × ``solver.initial_lift_times_s``).
+
+    Runs A (effort alone) and B (weight alone, from A; repeated once from the start when it fails) from every
+    start, each start on the initial grid with its own refinement. Eq. 9 is normalised by the best of them: the
+    A run of least effort and the B run of the heaviest weight (the least effort on a tie), which may come from
+    different starts. Run C (Eq. 9 under that one normalisation) then solves from every start's B, so that the
+    starts' objectives compare, and the start whose C converged clean with the lowest objective is kept (see
+    :func:`_keep_best`). The normalisation names the starts of its A and B (``A_from``, ``B_from``); ``starts``
+    lists every start with its A effort, B weight, C objective, weight and lift time."""
+    grid0, built0 = dict(prob.extra), built
+    lay = prob.layout
+    firsts = []
+    for w0, t0, x0 in starts:
+        tag = f"W0 = {w0:g} N, T0 = {t0:g} s"
+        prob.set_constraint_times(grid0)
+        runs, built_k = _run_refined(f"A: min effort from {tag}", built0, x0, [1.0, 0.0], lbx, ubx, log, refine)
+        run_a, grid_a, built_a = runs[-1], dict(prob.extra), built_k
+        mine, built_k = _run_refined(f"B: max weight from {tag}", built_k, run_a.x, [TIE_BREAK, 1.0], lbx, ubx,
+                                     log, refine)
+        if not mine[-1].converged:  # as for one start: B once more from the initial guess on A's grid
+            for r in mine:
+                r.superseded = True
+            log.note(f"run B from {tag} ended {mine[-1].status} from run A's solution; repeating it from the "
+                     "initial guess")
+            runs += mine
+            prob.set_constraint_times(grid_a)
+            mine, built_k = _run_refined(f"B: max weight from {tag} (from the initial guess)", built_a, x0,
+                                         [TIE_BREAK, 1.0], lbx, ubx, log, refine)
+        runs += mine
+        run_b = mine[-1]
+        f = built_k.functions["f"]
+        firsts.append({"tag": tag, "w0": w0, "t0": t0, "a": run_a, "b": run_b, "runs": runs, "built": built_k,
+                       "grid": dict(prob.extra), "effort_A": float(f(run_a.x, [1.0, 0.0])),
+                       "effort_B": float(f(run_b.x, [1.0, 0.0])), "weight_A_N": lay.weight_N(run_a.x),
+                       "weight_B_N": lay.weight_N(run_b.x)})
+    with_a = [c for c in firsts if c["a"].converged]
+    with_b = [c for c in firsts if c["b"].converged]
+    norm: dict = {}
+    failure = None
+    if with_a and with_b:
+        best_a = min(with_a, key=lambda c: c["effort_A"])
+        best_b = min(with_b, key=lambda c: (-c["weight_B_N"], c["effort_B"]))
+        e_a, e_b = best_a["effort_A"], best_b["effort_B"]
+        w_a, w_b = best_a["weight_A_N"], best_b["weight_B_N"]
+        norm = {"effort_A": e_a, "effort_B": e_b, "weight_A_N": w_a, "weight_B_N": w_b, "A_from": best_a["tag"],
+                "B_from": best_b["tag"]}
+        if e_b <= e_a or w_b <= w_a:
+            failure = (f"the normalisation runs of Eq. 9 did not give a usable range (best A from {best_a['tag']}: "
+                       f"effort {e_a:.4g}, weight {w_a:.4g} N; best B from {best_b['tag']}: effort {e_b:.4g}, "
+                       f"weight {w_b:.4g} N)")
+    else:
+        failure = ("the normalisation runs of Eq. 9 did not converge from any start (A: "
+                   + ", ".join(f"{c['tag']} {c['a'].status}" for c in firsts) + "; B: "
+                   + ", ".join(f"{c['tag']} {c['b'].status}" for c in firsts) + ")")
+    tried = []
+    for c in firsts:
+        summary = {"initial_weight_N": c["w0"], "initial_lift_time_s": c["t0"], "effort_A": c["effort_A"],
+                   "weight_B_N": c["weight_B_N"]}
+        if failure is None and c["b"].converged:
+            c_e = prob.task.objective.w_effort / (norm["effort_B"] - norm["effort_A"])
+            c_w = prob.task.objective.w_weight / (np.log(norm["weight_B_N"] + LOG_OFFSET_N)
+                                                  - np.log(norm["weight_A_N"] + LOG_OFFSET_N))
+            norm.update({"c_effort": c_e, "c_weight": c_w})
+            prob.set_constraint_times(c["grid"])
+            mine, built_k = _run_refined(f"C: Eq. 9 from {c['tag']}", c["built"], c["b"].x, [c_e, c_w], lbx, ubx,
+                                         log, refine)
+            c["runs"] += mine
+            record = _finished_start(prob, c["runs"], built_k, summary)
+            record["summary"]["weight_N"] = lay.weight_N(mine[-1].x)
+        else:  # no C from this start: its objective is not comparable; kept only if no start has a C
+            record = _finished_start(prob, c["runs"], c["built"], summary)
+            record["key"] = (True, np.inf)
+            record["summary"].update({"objective": None, "clean": False, "weight_N": None})
+        tried.append(record)
+    best = _keep_best(prob, tried)
+    if failure is None and best["key"][1] == np.inf:
+        failure = "run C (Eq. 9) did not converge from any start"
+    log.note("starts (W0, T0 -> W, objective): " + ", ".join(
+        f"{c['summary']['initial_weight_N']:g} N, {c['summary']['initial_lift_time_s']:g} s -> "
+        + ("no run C" if c["summary"]["weight_N"] is None else
+           f"{c['summary']['weight_N']:.2f} N, {c['summary']['objective']:.6g}")
+        + f"{'' if c['summary']['clean'] else ' (not clean)'}{' kept' if c is best else ''}" for c in tried))
+    norm["starts"] = [c["summary"] for c in tried]
+    return _ordered_runs(tried, best), norm, best["built"], failure
 
 
 def _run_refined(label: str, built, x0: np.ndarray, p: list[float], lbx: np.ndarray, ubx: np.ndarray,
@@ -410,14 +518,31 @@ def _run_refined(label: str, built, x0: np.ndarray, p: list[float], lbx: np.ndar
     return runs, built
 
 
+def start_points(task: LiftTask) -> list[tuple[float, float]]:
+    """(initial box weight [N], initial lift time [s]) of each start of the task (see :class:`liftpin.task.Solver`),
+    clipped to the task's bounds and without repeats: the weight is the fixed ``box_weight_N`` for ``min_effort``;
+    the lift time the fixed ``lift_time_s`` when there is one."""
+    mo, sv, kind = task.motion, task.solver, task.objective.kind
+    if mo.lift_time_s is not None:
+        times = [mo.lift_time_s]
+    else:
+        given = sv.initial_lift_times_s or DEFAULT_INITIAL_LIFT_TIMES_S[kind]
+        times = sorted({float(np.clip(t, *mo.lift_time_bounds_s)) for t in given})
+    if kind == "min_effort":
+        weights = [mo.box_weight_N]
+    else:
+        if sv.initial_weights_N is None:  # not clipped: the guess's posture holds it, the clipped vector less
+            weights = [max(mo.weight_bounds_N[0], DEFAULT_INITIAL_WEIGHT_N)]
+        else:
+            weights = sorted({float(np.clip(w, *mo.weight_bounds_N)) for w in sv.initial_weights_N})
+    return [(w, t) for w in weights for t in times]
+
+
 def planned_runs(task: LiftTask) -> int:
-    """Runs of the sequence without refinement re-runs (``min_effort``: one per distinct start in 2D; the 3D
-    problem starts once, from its 2D guess)."""
-    if task.objective.kind != "min_effort":
-        return 3
-    if task.motion.lift_time_s is not None or task.study.model == "full40":
-        return 1
-    return len({float(np.clip(t, *task.motion.lift_time_bounds_s)) for t in task.solver.initial_lift_times_s})
+    """Runs of the sequence without refinement re-runs: per start one for ``min_effort``, three (A, B, C) for
+    ``max_weight``; the 3D problem starts once, from its 2D guess."""
+    per = 1 if task.objective.kind == "min_effort" else 3
+    return per * (1 if task.study.model == "full40" else len(start_points(task)))
 
 
 def predict(task: LiftTask, subject: Subject | None = None, progress: bool | None = None,
@@ -450,42 +575,66 @@ def _predict(task: LiftTask, subject: Subject | None, progress: bool | None,
     build_s = time.perf_counter() - t_build
     lbx, ubx = prob.bounds()
     mo = task.motion
-    w0 = mo.box_weight_N if task.objective.kind == "min_effort" else max(mo.weight_bounds_N[0], 50.0)
-    t0 = mo.lift_time_s or float(np.clip(1.5, *mo.lift_time_bounds_s))
-    if start is None:
+    points = start_points(task)
+    failed: list[dict] = []
+    if start is not None:
+        x0 = np.clip(_start_vector(start, prob), lbx, ubx)
+    elif len(points) == 1 or prob.flavour.kind != "sagittal":
+        # one start; in 3D the initial guess is the 2D prediction of the same task, which uses the starts
+        w0, t0 = points[0]
         log.note("initial guess")
         try:
             x0 = np.clip(initial_guess(prob, w0, t0, progress), lbx, ubx)
         except LiftpinError:
-            if task.objective.kind == "min_effort" or w0 == mo.weight_bounds_N[0]:
+            if task.objective.kind == "min_effort" or w0 == mo.weight_bounds_N[0] or task.solver.initial_weights_N:
                 raise
             # the weight is a variable: a person who cannot hold the 50 N guess (a weak or heavy body at a floor
             # start) starts from the lowest allowed weight instead; if even that fails, the error says why
             log.note(f"no static posture holds {w0:g} N; the initial guess holds {mo.weight_bounds_N[0]:g} N")
             w0 = mo.weight_bounds_N[0]
             x0 = np.clip(initial_guess(prob, w0, t0, progress), lbx, ubx)
-        times = sorted({float(np.clip(t, *mo.lift_time_bounds_s)) for t in task.solver.initial_lift_times_s})
-        if (task.objective.kind == "min_effort" and mo.lift_time_s is None and prob.flavour.kind == "sagittal"
-                and len(times) > 1):
-            # several starts (solver.initial_lift_times_s): the static postures are the same, only the ramp's
-            # duration differs; in 3D the 2D guess above already chose among them
-            x0 = [(t, np.clip(x0, lbx, ubx)) for t in times]
-            for t, x in x0:
-                x[prob.layout.t_index] = t
     else:
-        x0 = np.clip(_start_vector(start, prob), lbx, ubx)
+        x0, failed = _start_guesses(prob, points, lbx, ubx, progress, log)
     if task.motion.end_posture == "least_static_effort":
         # the end posture of least static effort, found from the initial guess's end, fixes the end of the lift
         log.note("end posture: least static effort holding the box at its end place")
-        prob.fixed_end = least_static_effort_end(prob, x0[0][1] if isinstance(x0, list) else x0)
+        prob.fixed_end = least_static_effort_end(prob, x0[0][2] if isinstance(x0, list) else x0)
         lbx, ubx = prob.bounds()
-        x0 = [(t, np.clip(x, lbx, ubx)) for t, x in x0] if isinstance(x0, list) else np.clip(x0, lbx, ubx)
+        x0 = [(w, t, np.clip(x, lbx, ubx)) for w, t, x in x0] if isinstance(x0, list) else np.clip(x0, lbx, ubx)
     refiner = Refiner(prob, lbx, ubx, log)
     runs, norm, built, failure = solve_sequence(built, x0, lbx, ubx, prob, log, refine=refiner)
-    starts = norm.pop("starts", [])
+    starts = norm.pop("starts", []) + failed
     sol = _solution(prob, built, runs, norm, failure, build_s + refiner.build_s, refiner.rounds)
     sol.starts = starts
     return sol
+
+
+def _start_guesses(prob: LiftProblem, points: list[tuple[float, float]], lbx: np.ndarray, ubx: np.ndarray,
+                   progress: bool, log: RunLog) -> tuple[list[tuple[float, float, np.ndarray]], list[dict]]:
+    """The initial guess of each start (weight [N], lift time [s]): the static postures holding the start's
+    weight (computed once per weight) joined by a ramp over its lift time. A start whose weight no static
+    posture holds is left out and listed (``error``); when that leaves none, the first such error is raised."""
+    guesses, failed, errors, postures = [], [], [], {}
+    for w0, t0 in points:
+        if w0 not in postures:
+            log.note(f"initial guess holding {w0:g} N")
+            try:
+                postures[w0] = np.clip(initial_guess(prob, w0, t0, progress), lbx, ubx)
+            except LiftpinError as err:
+                postures[w0] = err
+        if isinstance(postures[w0], LiftpinError):
+            errors.append(postures[w0])
+            failed.append({"initial_weight_N": w0, "initial_lift_time_s": t0, "kept": False,
+                           "error": " ".join(str(postures[w0]).split())})
+            continue
+        x = postures[w0].copy()
+        x[prob.layout.t_index] = t0
+        guesses.append((w0, t0, np.clip(x, lbx, ubx)))
+    if not guesses:
+        raise errors[0]
+    if failed:
+        log.note(f"{len(failed)} of {len(points)} starts left out: no static posture holds their weight")
+    return guesses, failed
 
 
 def _start_vector(start: Solution | np.ndarray, prob: LiftProblem) -> np.ndarray:

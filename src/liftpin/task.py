@@ -227,7 +227,8 @@ class Posture:
             raise InvalidFieldError("trunk_inclination_range_deg[1]", hi, "a finite number in [0.0, 180.0] deg")
 
 
-DEFAULT_INITIAL_LIFT_TIMES_S = (1.0, 1.5, 2.0)
+DEFAULT_INITIAL_LIFT_TIMES_S = {"min_effort": (1.0, 1.5, 2.0), "max_weight": (1.5,)}  # [s] by objective kind
+DEFAULT_INITIAL_WEIGHT_N = 50.0  # max_weight's start (or the lowest allowed weight when no posture holds it)
 
 
 @config_dataclass()
@@ -252,13 +253,19 @@ class Solver:
     one compiled library (:mod:`liftpin.problem.parameters`); ``false`` bakes them in (one compile per subject,
     the behaviour before; kept to measure the difference).
 
-    ``initial_lift_times_s`` (``min_effort`` with a free lift time): the minimum-effort lift is solved from the
-    initial guess at each of these lift times [s] (clipped to ``lift_time_bounds_s``), each with its own
-    between-node refinement, and the lowest objective that is clean on the check grid is kept; the other starts
-    stay in the run log, marked superseded, and ``result.json`` lists every start (``solver.starts``). The 1998
-    case has local optima 20 % apart in effort from starts 1.0, 1.5 and 2.0 s. In 3D the initial guess is the 2D
-    prediction of the same task, which uses them; the 3D problem itself is solved once from it. Refused for
-    ``max_weight`` (its run sequence A, B, C starts once) when not the default.
+    Starts (a free lift time, or ``max_weight``): the task is solved from the initial guess at each combination
+    of ``initial_weights_N`` [N] (``max_weight`` only; clipped to ``weight_bounds_N``; default: 50 N, or the
+    lowest allowed weight when no static posture holds 50 N) and ``initial_lift_times_s`` [s] (clipped to
+    ``lift_time_bounds_s``; default 1.0, 1.5 and 2.0 s for ``min_effort``, 1.5 s for ``max_weight``), each start
+    with its own between-node refinement, and the lowest objective that is clean on the check grid is kept; the
+    other starts stay in the run log, marked superseded, and ``result.json`` lists every start
+    (``solver.starts``). The 1998 case has local optima 20 % apart in effort from starts 1.0, 1.5 and 2.0 s.
+    ``max_weight`` from several starts (:func:`liftpin.solve.solve_sequence`): runs A and B from every start,
+    Eq. 9 normalised by the best of them (the lowest effort of the A runs, the heaviest weight of the B runs),
+    then run C from every start's B under that one normalisation, so that the starts' objectives compare. In 3D
+    the initial guess is the 2D prediction of the same task, which uses the starts; the 3D problem itself is
+    solved once from it. ``initial_lift_times_s`` is refused with a fixed ``motion.lift_time_s``,
+    ``initial_weights_N`` with ``min_effort`` (nothing to start from elsewhere).
 """
 
     n_control_points: integer(6, 60) = 10
@@ -274,7 +281,8 @@ class Solver:
     max_refinements: integer(0, 50) = 10
     check_tolerances: dict[str, number(1e-10, 0.1)] = field(default_factory=dict)  # overrides of each block's own
     share_structure: bool = True  # subject's numbers as parameters: one compiled library per model structure
-    initial_lift_times_s: numbers(0.1, 10.0) = DEFAULT_INITIAL_LIFT_TIMES_S  # min_effort starts [s]
+    initial_lift_times_s: numbers(0.1, 10.0) | None = None  # starts [s]; None: the objective's default
+    initial_weights_N: numbers(0.0, 5000.0) | None = None  # noqa: N815 (max_weight starts [N]; None: 50 N)
 
     def __post_init__(self) -> None:
         if self.n_nodes < self.n_control_points:
@@ -417,13 +425,15 @@ class LiftTask:
                                     "no value with objective.kind = 'max_weight' (the weight is the unknown; bound "
                                     "it with motion.weight_bounds_N, or use kind = 'min_effort' for a fixed weight)",
                                     source)
-        starts = self.solver.initial_lift_times_s
-        if starts != DEFAULT_INITIAL_LIFT_TIMES_S and (self.objective.kind != "min_effort"
-                                                         or motion.lift_time_s is not None):
-            raise InvalidFieldError("solver.initial_lift_times_s", list(starts),
-                                    "only with objective.kind = 'min_effort' and a free lift time (no "
-                                    "motion.lift_time_s): the max_weight sequence starts once, and a fixed lift "
-                                    "time leaves nothing to start from elsewhere", source)
+        if self.solver.initial_lift_times_s is not None and motion.lift_time_s is not None:
+            raise InvalidFieldError("solver.initial_lift_times_s", list(self.solver.initial_lift_times_s),
+                                    "no value with a fixed motion.lift_time_s (the lift time is not a variable, "
+                                    "so there is no other lift time to start from)", source)
+        if self.solver.initial_weights_N is not None and self.objective.kind != "max_weight":
+            raise InvalidFieldError("solver.initial_weights_N", list(self.solver.initial_weights_N),
+                                    "no value with objective.kind = 'min_effort' (the box weight is fixed by "
+                                    "motion.box_weight_N; the starts are for objective.kind = 'max_weight')",
+                                    source)
         if motion.hold_end_s > 0 and table.kind != "none":
             raise InvalidFieldError("motion.hold_end_s", motion.hold_end_s,
                                     "0 with a table (the box ends resting on it, nothing is held); a holding time "
