@@ -20,8 +20,12 @@ with ω the *concentric* velocity of that exertion (positive when the muscles sh
   limit is then optimistic away from the test angle), and a Hill curve ``V = (1 - ω/ω0)/(1 + ω/(k ω0))``,
   ``k = 0.25`` (Thelen 2003), with an eccentric plateau of 1.2.
 
-Concentric and eccentric branches are joined by a logistic blend over ±0.02 rad/s so that every limit is C∞; the
-eccentric slope at ω = 0 is twice the concentric one (Thelen 2003). Passive joint torques are not added (Anderson's
+Concentric and eccentric branches are joined by a logistic blend over ±0.02 rad/s; the eccentric slope at ω = 0 is
+twice the concentric one (Thelen 2003). Every limit is C∞ except at ω = 0, where the eccentric branch's
+``exp(rate·min(ω, 0))`` leaves a kink in dV/dω (0.12 s/rad on hip flexion): the joints at rest sit there, and
+IPOPT stalls on it in the 3D standing up (``motion.stand_up`` is refused in 3D for that reason). Smoothing the
+min changes every prediction, so it is a change of its own with every reference regenerated (README,
+"Standing up after a set-down"). Passive joint torques are not added (Anderson's
 passive exponentials diverge outside the tested range; the research note §2.1 shows 5 kN·m at 90° hip flexion).
 Paired 2D joints multiply both limits by 2.
 """
