@@ -9,7 +9,7 @@ GAIT10 := ../shared/external/opensim-models/gait10dof18musc.osim
 RAJAGOPAL := ../shared/external/opensim-models/Rajagopal2016.osim
 POSE2SIM := ../shared/external/pose2sim/Model_Pose2Sim_muscles_flex.osim
 
-.PHONY: run test lint bench install clean
+.PHONY: run test lint bench install clean readme readme-studies
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -39,6 +39,22 @@ run: $(STAMP)
 	$(BIN)/python benchmarks/readme_results.py
 	$(BIN)/python benchmarks/independent_checks.py
 	$(BIN)/python benchmarks/lift_kinematics.py
+
+# Every generated README block from this tree, for a change that moves the predictions: the main job (`make run`,
+# CMC included when ../shared is present) beside the studies that solve the pipelines themselves (sensitivity,
+# calibration, standing up, end hold), two lanes on the two cores (the blocks are written under a lock), then the
+# blocks that measure time, alone: the sweep throughput and the speed table. The Moco comparison (make bench)
+# uses constant torque bounds and is left out. About 2 h here; the prose around the blocks is not regenerated.
+readme: $(STAMP)
+	$(MAKE) --no-print-directory -j2 run readme-studies
+	$(BIN)/python benchmarks/sweep_throughput.py
+	set -o pipefail; $(BIN)/python benchmarks/profile.py --readme | tee benchmarks/results/profile.txt
+
+readme-studies: $(STAMP)
+	$(BIN)/python benchmarks/sensitivity.py --3d
+	$(BIN)/python benchmarks/calibration_table.py --3d
+	$(BIN)/python benchmarks/stand_up.py
+	$(BIN)/python benchmarks/end_hold.py
 
 # The default test suite (slow tests deselected; see pyproject markers) on two worker processes (pytest-xdist;
 # CI has 2 cores, and every IPOPT solve runs on one thread), then the linter. TEST_WORKERS=1 runs it serially.

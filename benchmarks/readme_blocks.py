@@ -1,10 +1,12 @@
 """The generated blocks of README.md: text between ``<!-- NAME:start -->`` and ``<!-- NAME:end -->`` that a script
 in ``benchmarks/`` rewrites (results, cmc, checks, sensitivity, calibration, sweep). One reader and one writer, so
 every script refuses missing markers the same way and never touches the text around its block; and the commit
-stamp the blocks carry."""
+stamp the blocks carry. Writers take an exclusive lock on the README, so that scripts run side by side (``make
+readme``'s two lanes) never lose each other's block."""
 
 from __future__ import annotations
 
+import fcntl
 import subprocess
 from pathlib import Path
 
@@ -40,10 +42,15 @@ def read_block(name: str, readme: Path = README) -> str:
 
 
 def write_block(name: str, body: str, readme: Path = README) -> None:
-    """Replace the body of block ``name`` by ``body`` (markers kept, one newline around it)."""
-    read_block(name, readme)  # refuses a missing or doubled block before anything is written
-    text = readme.read_text(encoding="utf-8")
-    start, end = markers(name)
-    head, rest = text.split(start, 1)
-    _, tail = rest.split(end, 1)
-    readme.write_text(f"{head}{start}\n{body.strip(chr(10))}\n{end}{tail}", encoding="utf-8")
+    """Replace the body of block ``name`` by ``body`` (markers kept, one newline around it), under an exclusive
+    lock on ``readme`` (read, replace and write as one step against other writers)."""
+    with readme.open("r+", encoding="utf-8") as handle:
+        fcntl.flock(handle, fcntl.LOCK_EX)  # released when the file closes
+        read_block(name, readme)  # refuses a missing or doubled block before anything is written
+        text = handle.read()
+        start, end = markers(name)
+        head, rest = text.split(start, 1)
+        _, tail = rest.split(end, 1)
+        handle.seek(0)
+        handle.write(f"{head}{start}\n{body.strip(chr(10))}\n{end}{tail}")
+        handle.truncate()
