@@ -91,8 +91,10 @@ def reference_with_stand_up():
 
 
 def test_reference_with_stand_up_ends_inside_every_range(reference_with_stand_up) -> None:
-    """The Done-when line of issue 11: with the standing up costed, no joint of the 2D reference is at a range
-    bound at t = T, and the phase is clean on its own check grid."""
+    """With the standing up costed, no joint of the 2D reference is at a range bound at t = T, and the phase is
+    clean on its own check grid. This holds on this strength model only: with the velocity factor's kink at rest
+    smoothed (branch smooth-eccentric) the spine ends on its flexion limit (README, "Standing up after a
+    set-down")."""
     _, _, sol = reference_with_stand_up
     assert sol.success, sol.reason()
     assert sol.range_bounds["end"] == []
