@@ -340,19 +340,7 @@ def solve_sequence(built, x0: np.ndarray | list[tuple[float, np.ndarray]], lbx: 
     if task.objective.kind == "min_effort":
         step("min effort", x0, [1.0, 0.0])
         return runs, {}, built, None
-    run_a = step("A: min effort", x0, [1.0, 0.0])
-    grid_a, built_a = dict(prob.extra), built
-    run_b = step("B: max weight", run_a.x, [TIE_BREAK, 1.0])
-    if not run_b.converged:
-        # A's optimum carries no box (W at its lower bound), a poor start for the heaviest box. Repeat B once
-        # from the initial guess on run A's grid; the failed runs stay in the log, marked superseded.
-        for r in runs:
-            if r.label.startswith("B: max weight"):
-                r.superseded = True
-        log.note(f"run B ended {run_b.status} from run A's solution; repeating it from the initial guess")
-        prob.set_constraint_times(grid_a)
-        built = built_a
-        run_b = step("B: max weight (from the initial guess)", x0, [TIE_BREAK, 1.0])
+    runs, run_a, run_b, built = _runs_a_and_b("", built, x0, lbx, ubx, prob, log, refine)
     w_a, w_b = prob.layout.weight_N(run_a.x), prob.layout.weight_N(run_b.x)
     e_a, e_b = (float(built.functions["f"](r.x, [1.0, 0.0])) for r in (run_a, run_b))
     norm = {"effort_A": e_a, "effort_B": e_b, "weight_A_N": w_a, "weight_B_N": w_b}
@@ -360,11 +348,38 @@ def solve_sequence(built, x0: np.ndarray | list[tuple[float, np.ndarray]], lbx: 
         return runs, norm, built, (
             f"the normalisation runs of Eq. 9 did not give a usable range (run A: {run_a.status}, run B: "
             f"{run_b.status}; effort A {e_a:.4g}, B {e_b:.4g}; weight A {w_a:.4g} N, B {w_b:.4g} N)")
-    c_e = task.objective.w_effort / (e_b - e_a)
-    c_w = task.objective.w_weight / (np.log(w_b + LOG_OFFSET_N) - np.log(w_a + LOG_OFFSET_N))
-    norm.update({"c_effort": c_e, "c_weight": c_w})
-    step("C: Eq. 9", run_b.x, [c_e, c_w])
+    norm.update(_eq9_weights(task, norm))
+    step("C: Eq. 9", run_b.x, [norm["c_effort"], norm["c_weight"]])
     return runs, norm, built, None
+
+
+def _runs_a_and_b(tag: str, built, x0: np.ndarray, lbx: np.ndarray, ubx: np.ndarray, prob: LiftProblem,
+                  log: RunLog, refine: Refiner | None) -> tuple[list[SolverRun], SolverRun, SolverRun, object]:
+    """The normalisation runs of Eq. 9 from one start, each with its refinement: A (effort alone) from ``x0``,
+    then B (weight alone) from A's solution. A's optimum carries no box (W at its lower bound), a poor start for
+    the heaviest box: when B fails it is repeated once from ``x0`` on A's grid, the failed runs kept in the log,
+    marked superseded. ``tag`` follows the run labels (``" from W0 = …"`` for one of several starts). Returns the
+    runs, A's and B's last runs and the last built problem."""
+    runs, built = _run_refined(f"A: min effort{tag}", built, x0, [1.0, 0.0], lbx, ubx, log, refine)
+    run_a, grid_a, built_a = runs[-1], dict(prob.extra), built
+    mine, built = _run_refined(f"B: max weight{tag}", built, run_a.x, [TIE_BREAK, 1.0], lbx, ubx, log, refine)
+    if not mine[-1].converged:
+        for r in mine:
+            r.superseded = True
+        log.note(f"run B{tag} ended {mine[-1].status} from run A's solution; repeating it from the initial guess")
+        runs += mine
+        prob.set_constraint_times(grid_a)
+        mine, built = _run_refined(f"B: max weight{tag} (from the initial guess)", built_a, x0, [TIE_BREAK, 1.0],
+                                   lbx, ubx, log, refine)
+    return runs + mine, run_a, mine[-1], built
+
+
+def _eq9_weights(task: LiftTask, norm: dict) -> dict[str, float]:
+    """The weights of Eq. 9 from the normalisation runs' effort [s] and weight [N]: ``c_effort = w1/(E_B - E_A)``,
+    ``c_weight = w2/(log(W_B + 10) - log(W_A + 10))``."""
+    return {"c_effort": task.objective.w_effort / (norm["effort_B"] - norm["effort_A"]),
+            "c_weight": task.objective.w_weight / (np.log(norm["weight_B_N"] + LOG_OFFSET_N)
+                                                   - np.log(norm["weight_A_N"] + LOG_OFFSET_N))}
 
 
 def _best_start(built, starts: list[tuple[float, float, np.ndarray]], lbx: np.ndarray, ubx: np.ndarray,
@@ -423,8 +438,8 @@ def _best_start_max_weight(built, starts: list[tuple[float, float, np.ndarray]],
                            ) -> tuple[list[SolverRun], dict, object, str | None]:
     """``max_weight`` from several starts (``solver.initial_weights_N`` × ``solver.initial_lift_times_s``).
 
-    Runs A (effort alone) and B (weight alone, from A; repeated once from the start when it fails) from every
-    start, each start on the initial grid with its own refinement. Eq. 9 is normalised by the best of them: the
+    Runs A and B (:func:`_runs_a_and_b`) from every start, each start on the initial grid with its own
+    refinement. Eq. 9 is normalised by the best of them: the
     A run of least effort and the B run of the heaviest weight (the least effort on a tie), which may come from
     different starts. Run C (Eq. 9 under that one normalisation) then solves from every start's B, so that the
     starts' objectives compare, and the start whose C converged clean with the lowest objective is kept (see
@@ -436,21 +451,7 @@ def _best_start_max_weight(built, starts: list[tuple[float, float, np.ndarray]],
     for w0, t0, x0 in starts:
         tag = f"W0 = {w0:g} N, T0 = {t0:g} s"
         prob.set_constraint_times(grid0)
-        runs, built_k = _run_refined(f"A: min effort from {tag}", built0, x0, [1.0, 0.0], lbx, ubx, log, refine)
-        run_a, grid_a, built_a = runs[-1], dict(prob.extra), built_k
-        mine, built_k = _run_refined(f"B: max weight from {tag}", built_k, run_a.x, [TIE_BREAK, 1.0], lbx, ubx,
-                                     log, refine)
-        if not mine[-1].converged:  # as for one start: B once more from the initial guess on A's grid
-            for r in mine:
-                r.superseded = True
-            log.note(f"run B from {tag} ended {mine[-1].status} from run A's solution; repeating it from the "
-                     "initial guess")
-            runs += mine
-            prob.set_constraint_times(grid_a)
-            mine, built_k = _run_refined(f"B: max weight from {tag} (from the initial guess)", built_a, x0,
-                                         [TIE_BREAK, 1.0], lbx, ubx, log, refine)
-        runs += mine
-        run_b = mine[-1]
+        runs, run_a, run_b, built_k = _runs_a_and_b(f" from {tag}", built0, x0, lbx, ubx, prob, log, refine)
         f = built_k.functions["f"]
         firsts.append({"tag": tag, "w0": w0, "t0": t0, "a": run_a, "b": run_b, "runs": runs, "built": built_k,
                        "grid": dict(prob.extra), "effort_A": float(f(run_a.x, [1.0, 0.0])),
@@ -475,18 +476,16 @@ def _best_start_max_weight(built, starts: list[tuple[float, float, np.ndarray]],
         failure = ("the normalisation runs of Eq. 9 did not converge from any start (A: "
                    + ", ".join(f"{c['tag']} {c['a'].status}" for c in firsts) + "; B: "
                    + ", ".join(f"{c['tag']} {c['b'].status}" for c in firsts) + ")")
+    if failure is None:
+        norm.update(_eq9_weights(prob.task, norm))
     tried = []
     for c in firsts:
         summary = {"initial_weight_N": c["w0"], "initial_lift_time_s": c["t0"], "effort_A": c["effort_A"],
                    "weight_B_N": c["weight_B_N"]}
         if failure is None and c["b"].converged:
-            c_e = prob.task.objective.w_effort / (norm["effort_B"] - norm["effort_A"])
-            c_w = prob.task.objective.w_weight / (np.log(norm["weight_B_N"] + LOG_OFFSET_N)
-                                                  - np.log(norm["weight_A_N"] + LOG_OFFSET_N))
-            norm.update({"c_effort": c_e, "c_weight": c_w})
             prob.set_constraint_times(c["grid"])
-            mine, built_k = _run_refined(f"C: Eq. 9 from {c['tag']}", c["built"], c["b"].x, [c_e, c_w], lbx, ubx,
-                                         log, refine)
+            mine, built_k = _run_refined(f"C: Eq. 9 from {c['tag']}", c["built"], c["b"].x,
+                                         [norm["c_effort"], norm["c_weight"]], lbx, ubx, log, refine)
             c["runs"] += mine
             record = _finished_start(prob, c["runs"], built_k, summary)
             record["summary"]["weight_N"] = lay.weight_N(mine[-1].x)
