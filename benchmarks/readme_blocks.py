@@ -32,13 +32,18 @@ def markers(name: str) -> tuple[str, str]:
     return f"<!-- {name}:start -->", f"<!-- {name}:end -->"
 
 
-def read_block(name: str, readme: Path = README) -> str:
-    """The current body of block ``name`` (between its markers); SystemExit naming the block when absent."""
-    text = readme.read_text(encoding="utf-8")
+def _body(text: str, name: str, readme: Path) -> str:
+    """The body of block ``name`` in ``text`` (the contents of ``readme``); SystemExit naming the block when its
+    markers are missing, doubled or out of order."""
     start, end = markers(name)
     if text.count(start) != 1 or text.count(end) != 1 or text.index(start) > text.index(end):
         raise SystemExit(f"{readme}: needs the markers {start} ... {end} exactly once; README.md left unchanged")
     return text.split(start, 1)[1].split(end, 1)[0]
+
+
+def read_block(name: str, readme: Path = README) -> str:
+    """The current body of block ``name`` (between its markers); SystemExit naming the block when absent."""
+    return _body(readme.read_text(encoding="utf-8"), name, readme)
 
 
 def write_block(name: str, body: str, readme: Path = README) -> None:
@@ -46,8 +51,8 @@ def write_block(name: str, body: str, readme: Path = README) -> None:
     lock on ``readme`` (read, replace and write as one step against other writers)."""
     with readme.open("r+", encoding="utf-8") as handle:
         fcntl.flock(handle, fcntl.LOCK_EX)  # released when the file closes
-        read_block(name, readme)  # refuses a missing or doubled block before anything is written
         text = handle.read()
+        _body(text, name, readme)  # refuses a missing or doubled block before anything is written
         start, end = markers(name)
         head, rest = text.split(start, 1)
         _, tail = rest.split(end, 1)
