@@ -186,3 +186,39 @@ def test_mtp_flexor_strength_is_goldmann_2012_and_drives_the_model() -> None:
     assert mtp_flexor_strength(ref, toes_dorsiflexed=True) == pytest.approx(14.2 + ref.strength_z * 5.8)
     _, lo, _ = _limits("mtp_extension", ref, 2.0)(0.0, 0.0)
     assert -float(lo) == pytest.approx(mtp_flexor_strength(ref, 2.0), rel=1e-6)
+
+
+
+W = ca.SX.sym("w")
+
+
+def _velocity(exertion) -> ca.Function:
+    v = exertion.velocity_factor(W)
+    dv = ca.jacobian(v, W)
+    return ca.Function("v", [W], [v, dv, ca.jacobian(dv, W)])
+
+
+@pytest.mark.parametrize("dof", ["hip_flexion", "knee_flexion", "ankle_dorsiflexion", "elbow_flexion",
+                                 "spine_flexion", "shoulder_flexion"])
+def test_velocity_factor_is_smooth_through_rest_and_isometric_there(dof: str, monkeypatch) -> None:
+    """V(ω) has continuous first and second derivatives through ω = 0, where the joints at rest sit (a kink of
+    the eccentric branch there stalled IPOPT in 3D), V(0) = 1 (the isometric strength at rest), and away from
+    rest the smoothing changes V by less than 2e-3 of the exact min(ω, 0)."""
+    from liftpin.strength import model
+
+    js = joint_strength(dof, reference_subject())
+    for ex in (js.positive, js.negative):
+        f = _velocity(ex)
+        v0, _, d2_0 = (float(x) for x in f(0.0))
+        assert v0 == pytest.approx(1.0, abs=1e-12)
+        for h in (1e-6, 1e-5):
+            (_, d1_m, d2_m), (_, d1_p, d2_p) = ([float(x) for x in f(w)] for w in (-h, h))
+            curvature = max(abs(d2_m), abs(d2_p), abs(d2_0))
+            assert abs(d1_p - d1_m) <= 2.0 * h * curvature * 1.01 + 1e-9, (ex.name, h, d1_m, d1_p)
+            assert abs(d2_p - d2_m) <= 1e-2 * curvature, (ex.name, h, d2_m, d2_p)
+        smooth = {w: float(f(w)[0]) for w in (-5.0, -2.0, -0.5, -0.05, 0.05, 0.5, 2.0)}
+        monkeypatch.setattr(model, "ECCENTRIC_MIN_RAD_S", 1e-9)  # the exact min, to round-off
+        exact = _velocity(ex)
+        for w, value in smooth.items():
+            assert value == pytest.approx(float(exact(w)[0]), rel=2e-3), (ex.name, w)
+        monkeypatch.undo()

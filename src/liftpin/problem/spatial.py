@@ -46,11 +46,6 @@ class Spatial(Flavour):
     refused_options = {
         "feet.stance_width_m": "the feet stand below the hip joint centres of the generated skeleton "
                                "(a different stance is not modelled yet)",
-        "motion.stand_up": "IPOPT does not converge on the 3D standing up: the eccentric branch of the strength "
-                           "velocity factor has a kink at zero velocity (strength/model.py, min(ω, 0)), where the "
-                           "joints that rest while standing up sit, and the coarse 3D test lift stalls at a "
-                           "constant dual infeasibility (Error_In_Step_Computation). Smoothing it converges but "
-                           "changes every reference prediction, which is its own change (not made yet)",
     }
 
     descriptions = {"back_muscle_model": (

@@ -20,8 +20,11 @@ with ω the *concentric* velocity of that exertion (positive when the muscles sh
   limit is then optimistic away from the test angle), and a Hill curve ``V = (1 - ω/ω0)/(1 + ω/(k ω0))``,
   ``k = 0.25`` (Thelen 2003), with an eccentric plateau of 1.2.
 
-Concentric and eccentric branches are joined by a logistic blend over ±0.02 rad/s so that every limit is C∞; the
-eccentric slope at ω = 0 is twice the concentric one (Thelen 2003). Passive joint torques are not added (Anderson's
+Concentric and eccentric branches are joined by a logistic blend over ±0.02 rad/s, and the eccentric branch's
+``exp(rate·min(ω, 0))`` takes a softplus min over :data:`ECCENTRIC_MIN_RAD_S`, shifted to be 0 at ω = 0, so that
+every limit is C∞ and equals the isometric value at rest (the exact min left a kink in dV/dω at ω = 0, where
+the joints at rest sit, and IPOPT stalled on it in 3D); the eccentric slope at ω = 0 is twice the concentric one
+(Thelen 2003). Passive joint torques are not added (Anderson's
 passive exponentials diverge outside the tested range; the research note §2.1 shows 5 kN·m at 90° hip flexion).
 Paired 2D joints multiply both limits by 2.
 """
@@ -48,6 +51,13 @@ from liftpin.subject import GRAVITY_M_S2, Subject
 
 BLEND_RAD_S = 0.02  # [rad/s] width of the concentric/eccentric blend
 SOFT_FLOOR = 0.01  # width of the soft floor of the velocity factor (dimensionless)
+ECCENTRIC_MIN_RAD_S = 0.002  # [rad/s] width of the smooth min(ω, 0) of the eccentric branch (a tenth of the blend)
+
+
+def _soft_min0(x: ca.SX, width: float) -> ca.SX:
+    """Smooth min(x, 0), exactly 0 at x = 0: -width·softplus(-x/width) + width·ln 2 (x + width·ln 2 for x ≪ 0,
+    width·ln 2 for x ≫ 0; C∞)."""
+    return -_soft_max(-x, 0.0, width) + width * math.log(2.0)
 
 
 def _soft_max(x: ca.SX, floor: float, width: float) -> ca.SX:
@@ -99,7 +109,7 @@ class Exertion:
             plateau = self.eccentric_plateau
         concentric = _soft_max(concentric, 0.0, SOFT_FLOOR)
         rate = ECCENTRIC_SLOPE_RATIO * abs(slope0) / (plateau - 1)
-        eccentric = plateau - (plateau - 1) * ca.exp(rate * ca.fmin(omega, 0.0))
+        eccentric = plateau - (plateau - 1) * ca.exp(rate * _soft_min0(omega, ECCENTRIC_MIN_RAD_S))
         blend = 0.5 * (1 + ca.tanh(omega / BLEND_RAD_S))
         return blend * concentric + (1 - blend) * eccentric
 
