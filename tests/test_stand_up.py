@@ -44,15 +44,29 @@ def test_stand_up_times_are_checked(motion: dict, field: str) -> None:
     assert field in str(err.value)
 
 
-def test_3d_refuses_stand_up_by_name() -> None:
-    """The 3D flavour cannot have the phase yet (its velocity factor's kink at rest stalls IPOPT): refused by
-    name, with the reason, when the problem is made; a 3D task without it is made as before."""
+@pytest.mark.slow  # about 1 min: the coarse 3D lift with its standing up
+def test_3d_stands_up_to_upright_at_rest_on_both_feet() -> None:
+    """The same phase in 3D (the coarse test lift): IPOPT converges (it stalled at the velocity factor's kink at
+    rest before it was smoothed), the phase ends upright (legs, pelvis rotations and trunk at 0) at rest, and the
+    two feet carry body weight between them with no horizontal force."""
     data = small_3d_lift("up3d")
     data["motion"] = dict(data["motion"], stand_up=True)
-    with pytest.raises(LiftpinError) as err:
-        LiftProblem(task_from_dict(data), reference_subject())
-    assert "motion.stand_up" in str(err.value) and "full40" in str(err.value) and "kink" in str(err.value)
-    assert LiftProblem(task_from_dict(small_3d_lift("plain3d")), reference_subject()).stand_up is None
+    subject = reference_subject()
+    task = task_from_dict(data)
+    sol = predict(task, subject, progress=False)
+    assert sol.success, sol.reason()
+    prob = LiftProblem(task, subject)
+    up = prob.stand_up.sample(sol.x, np.array([1.0]))
+    np.testing.assert_allclose(up["v"], 0.0, atol=1e-9)
+    q_end = dict(zip(prob.flavour.independent, prob.layout.return_points(sol.x)[-1], strict=False))
+    for j in prob.stand_up.upright:
+        assert q_end[prob.flavour.independent[j]] == 0.0
+    assert {"lumbar_flexion", "thoracic_flexion", "knee_flexion_r", "hip_flexion_l"} <= {
+        prob.flavour.independent[j] for j in prob.stand_up.upright}
+    force = sum(up[k][0][:3] for k in up if k.startswith("wrench_"))
+    weight = subject.mass_kg * GRAVITY_M_S2
+    assert force[2] == pytest.approx(weight, rel=1e-9)
+    assert np.abs(force[:2]).max() < 1e-6 * weight
 
 
 def test_stand_up_layout_and_upright_end() -> None:
