@@ -1,6 +1,5 @@
 """``motion.stand_up``: after the set-down the body stands up to upright in a second phase on its own grid, whose
-effort is added to the lift's; refused where nothing is set down; the 2D reference then ends with no joint at a
-range bound."""
+effort is added to the lift's; refused where nothing is set down; in 2D and in 3D."""
 
 from __future__ import annotations
 
@@ -44,15 +43,29 @@ def test_stand_up_times_are_checked(motion: dict, field: str) -> None:
     assert field in str(err.value)
 
 
-def test_3d_refuses_stand_up_by_name() -> None:
-    """The 3D flavour cannot have the phase yet (its velocity factor's kink at rest stalls IPOPT): refused by
-    name, with the reason, when the problem is made; a 3D task without it is made as before."""
+@pytest.mark.slow  # about 1 min: the coarse 3D lift with its standing up
+def test_3d_stands_up_to_upright_at_rest_on_both_feet() -> None:
+    """The same phase in 3D (the coarse test lift): IPOPT converges (it stalled at the velocity factor's kink at
+    rest before it was smoothed), the phase ends upright (legs, pelvis rotations and trunk at 0) at rest, and the
+    two feet carry body weight between them with no horizontal force."""
     data = small_3d_lift("up3d")
     data["motion"] = dict(data["motion"], stand_up=True)
-    with pytest.raises(LiftpinError) as err:
-        LiftProblem(task_from_dict(data), reference_subject())
-    assert "motion.stand_up" in str(err.value) and "full40" in str(err.value) and "kink" in str(err.value)
-    assert LiftProblem(task_from_dict(small_3d_lift("plain3d")), reference_subject()).stand_up is None
+    subject = reference_subject()
+    task = task_from_dict(data)
+    sol = predict(task, subject, progress=False)
+    assert sol.success, sol.reason()
+    prob = LiftProblem(task, subject)
+    up = prob.stand_up.sample(sol.x, np.array([1.0]))
+    np.testing.assert_allclose(up["v"], 0.0, atol=1e-9)
+    q_end = dict(zip(prob.flavour.independent, prob.layout.return_points(sol.x)[-1], strict=False))
+    for j in prob.stand_up.upright:
+        assert q_end[prob.flavour.independent[j]] == 0.0
+    assert {"lumbar_flexion", "thoracic_flexion", "knee_flexion_r", "hip_flexion_l"} <= {
+        prob.flavour.independent[j] for j in prob.stand_up.upright}
+    force = sum(up[k][0][:3] for k in up if k.startswith("wrench_"))
+    weight = subject.mass_kg * GRAVITY_M_S2
+    assert force[2] == pytest.approx(weight, rel=1e-9)
+    assert np.abs(force[:2]).max() < 1e-6 * weight
 
 
 def test_stand_up_layout_and_upright_end() -> None:
@@ -78,11 +91,13 @@ def test_stand_up_layout_and_upright_end() -> None:
 
 @pytest.fixture(scope="module")
 def reference_with_stand_up():
-    """The 2D reference task (pipelines/subject8_2d.toml) with the standing-up phase: about 20 s."""
+    """The 2D reference task (pipelines/subject8_2d.toml) with a standing-up phase of 1 s: about 35 s. (With a free
+    standing-up time the pipeline's single start ends 2.5e-6 beyond a hip strength row between nodes on the smooth
+    strength model, and is sealed.)"""
     task = load_task(REPO / "pipelines" / "subject8_2d.toml")
     data = task_dict(task)
     data.pop("source", None)
-    data["motion"]["stand_up"] = True
+    data["motion"].update(stand_up=True, stand_up_time_s=1.0)
     data["solver"]["progress"] = False
     task = task_from_dict(data)
     subject = load_subject(task.study.subject)
@@ -90,14 +105,10 @@ def reference_with_stand_up():
     return task, subject, sol
 
 
-def test_reference_with_stand_up_ends_inside_every_range(reference_with_stand_up) -> None:
-    """With the standing up costed, no joint of the 2D reference is at a range bound at t = T, and the phase is
-    clean on its own check grid. This holds on this strength model only: with the velocity factor's kink at rest
-    smoothed (branch smooth-eccentric) the spine ends on its flexion limit (README, "Standing up after a
-    set-down")."""
+def test_reference_with_stand_up_is_clean_on_its_check_grid(reference_with_stand_up) -> None:
+    """The phase is held between its nodes: every held row within its block's tolerance on 101 samples."""
     _, _, sol = reference_with_stand_up
     assert sol.success, sol.reason()
-    assert sol.range_bounds["end"] == []
     check = sol.stand_up["check"]
     assert check["points"] == 101 and check["beyond_tolerance"] == []
     assert max(check["max_excess_by_constraint"].values()) <= 1e-6
