@@ -3,15 +3,16 @@ pipelines as they are (Eq. 9 of Zaman et al. 2021 / Eq. 1 of Ayoub 1998: nothing
 
 Variants of ``pipelines/subject8_2d.toml`` and ``pipelines/ayoub1998_sagittal5_16kg.toml``: the pipeline; with
 ``stand_up = true`` and a free standing-up time (within 0.5-3 s); for ``subject8_2d`` also with the time fixed at
-1 s and at 2 s. Columns: the weight and lift time, the standing-up time, the effort integrals of the lift and of
+1 s and at 2 s; ``pipelines/subject8_3d.toml`` with a free standing-up time (its Eq. 9 row is the README's results
+table). Columns: the weight and lift time, the standing-up time, the effort integrals of the lift and of
 the standing up (``∫ Σ(τ/(τᵁ−τᴸ))² dt`` [s], the objective's integrand), and the joints at a range bound at t = T
 with liftpin's test of each (``liftpin.static_ends``: forced by the task, or the objective's choice, with the
-room inside the limit). The 3D flavour refuses ``stand_up`` (see ``problem/spatial.py``). No parameter is fitted
+room inside the limit). No parameter is fitted
 to the experiment. Then the 2D reference from six initial guesses with liftpin's multi-start (one Eq. 9
 normalisation for all starts, the lowest clean objective kept), with and without the standing up.
 
-Run: ``python benchmarks/stand_up.py [--no-readme]`` (a few minutes). Prints a markdown table and rewrites the
-README between ``<!-- stand_up:start -->`` and ``<!-- stand_up:end -->``.
+Run: ``python benchmarks/stand_up.py [--no-readme]`` (about 20 minutes here, most of it the 3D row). Prints a markdown
+table and rewrites the README between ``<!-- stand_up:start -->`` and ``<!-- stand_up:end -->``.
 """
 
 from __future__ import annotations
@@ -34,6 +35,8 @@ VARIANTS: dict[str, list[tuple[str, dict]]] = {
                     ("+ standing up in 1 s", {"stand_up": True, "stand_up_time_s": 1.0}),
                     ("+ standing up in 2 s", {"stand_up": True, "stand_up_time_s": 2.0})],
     "ayoub1998_sagittal5_16kg": [("the pipeline (Eq. 1)", {}), ("+ standing up, free time", {"stand_up": True})],
+    # 3D: the standing up only (the pipeline's own row is the README's results table; one 3D solve is minutes)
+    "subject8_3d": [("+ standing up, free time", {"stand_up": True})],
 }
 
 
@@ -77,7 +80,7 @@ def run() -> str:
                 sol.unseal()
             lift = sol.lift_time_s * float(trapezoid_weights(sol.node_s) @ sol.node_trajectories["effort"].ravel())
             up = sol.stand_up
-            vs = f"{100.0 * (sol.weight_N / EXPERIMENT_N - 1.0):+.1f} %" if name == "subject8_2d" else "-"
+            vs = f"{100.0 * (sol.weight_N / EXPERIMENT_N - 1.0):+.1f} %" if name.startswith("subject8") else "-"
             rows.append(f"| `{name}` | {label} | {sol.weight_N:.2f} | {vs} | {sol.lift_time_s:.3f} | "
                         f"{'-' if up is None else format(up['time_s'], '.3f')} | {lift:.4f} / "
                         f"{'-' if up is None else format(up['effort_integral'], '.4f')} | "
