@@ -44,7 +44,7 @@ run: $(STAMP)
 # CMC included when ../shared is present) beside the studies that solve the pipelines themselves (sensitivity,
 # calibration, standing up, end hold), two lanes on the two cores (the blocks are written under a lock), then the
 # blocks that measure time, alone: the sweep throughput and the speed table. The Moco comparison (make bench)
-# uses constant torque bounds and is left out. About 2 h here; the prose around the blocks is not regenerated.
+# uses constant torque bounds and is left out. 1 h 38 min here (d6883d7); the prose around the blocks is not regenerated.
 readme: $(STAMP)
 	$(MAKE) --no-print-directory -j2 run readme-studies
 	$(BIN)/python benchmarks/sweep_throughput.py
