@@ -40,6 +40,7 @@ OBJECTIVES = ("max_weight", "min_effort")
 EFFORTS = ("range", "strength")
 STRENGTHS = ("dynamic", "constant")
 END_ON_TABLE_TOL_M = 1e-3  # [m] the end box's bottom within 1 mm of the table top (it rests on the table)
+STAND_UP_TIME_BOUNDS_S = (0.5, 3.0)  # [s] the default range of a free standing-up time (motion.stand_up)
 
 
 @config_dataclass()
@@ -138,13 +139,13 @@ class Motion:
     end_posture: Literal["free", "least_static_effort"] = "free"
     stand_up: bool = False
     stand_up_time_s: number(0.1, 10.0) | None = None
-    stand_up_time_bounds_s: pair(0.1, 10.0) = (0.5, 3.0)
+    stand_up_time_bounds_s: pair(0.1, 10.0) = STAND_UP_TIME_BOUNDS_S
 
     def __post_init__(self) -> None:
         check_order("lift_time_bounds_s", self.lift_time_bounds_s, "s")
         check_order("stand_up_time_bounds_s", self.stand_up_time_bounds_s, "s")
         if not self.stand_up:
-            for key, default in (("stand_up_time_s", None), ("stand_up_time_bounds_s", (0.5, 3.0))):
+            for key, default in (("stand_up_time_s", None), ("stand_up_time_bounds_s", STAND_UP_TIME_BOUNDS_S)):
                 if getattr(self, key) != default:
                     raise InvalidFieldError(key, getattr(self, key), "no value without stand_up = true (there is "
                                             "no standing up to time)")
