@@ -81,6 +81,35 @@ def test_max_weight_starts_share_one_normalisation_and_keep_the_lowest_objective
     assert not sol.runs[-1].superseded
 
 
+
+def test_a_failed_run_a_of_the_kept_start_does_not_seal_the_solution(monkeypatch, capsys) -> None:
+    """The kept start's own run A is not used when Eq. 9 is normalised by another start's A: its failure is
+    superseded, not a seal. Forced here by reporting start 2's A and start 1's C as failed (same points)."""
+    import liftpin.solve as solve
+
+    real = solve._run
+    fail = ("A: min effort from W0 = 50 N, T0 = 2 s", "C: Eq. 9 from W0 = 50 N, T0 = 1 s")
+
+    def run(label, *args, **kwargs):
+        out = real(label, *args, **kwargs)
+        if label.startswith(fail):
+            out.status = "Maximum_Iterations_Exceeded"
+        return out
+
+    monkeypatch.setattr(solve, "_run", run)
+    data = small_2d_lift("max_weight_failed_a")
+    data["solver"] = dict(data["solver"], initial_lift_times_s=[1.0, 2.0])
+    sol = predict(task_from_dict(data), progress=True)
+    kept = [s for s in sol.starts if s["kept"]]
+    assert len(kept) == 1 and kept[0]["initial_lift_time_s"] == 2.0
+    assert sol.normalization["A_from"] == "W0 = 50 N, T0 = 1 s"
+    failed_a = [r for r in sol.runs if r.label.startswith(fail[0])]
+    assert failed_a and all(r.superseded and not r.converged for r in failed_a)
+    assert sol.success, sol.reason()
+    out = capsys.readouterr().out
+    assert "run A from the kept start (W0 = 50 N, T0 = 2 s) ended Maximum_Iterations_Exceeded" in out
+
+
 @pytest.mark.parametrize(("edit", "field", "why"), [
     (lambda d: d["motion"].update(lift_time_s=1.2), "solver.initial_lift_times_s", "lift_time_s"),
     (lambda d: (d["objective"].update(kind="min_effort"),

@@ -443,7 +443,8 @@ def _best_start_max_weight(built, starts: list[tuple[float, float, np.ndarray]],
     A run of least effort and the B run of the heaviest weight (the least effort on a tie), which may come from
     different starts. Run C (Eq. 9 under that one normalisation) then solves from every start's B, so that the
     starts' objectives compare, and the start whose C converged clean with the lowest objective is kept (see
-    :func:`_keep_best`). The normalisation names the starts of its A and B (``A_from``, ``B_from``); ``starts``
+    :func:`_keep_best`); a failed A of the kept start is then superseded (the normalisation's A is another
+    start's). The normalisation names the starts of its A and B (``A_from``, ``B_from``); ``starts``
     lists every start with its A effort, B weight, C objective, weight and lift time."""
     grid0, built0 = dict(prob.extra), built
     lay = prob.layout
@@ -497,6 +498,14 @@ def _best_start_max_weight(built, starts: list[tuple[float, float, np.ndarray]],
     best = _keep_best(prob, tried)
     if failure is None and best["key"][1] == np.inf:
         failure = "run C (Eq. 9) did not converge from any start"
+    kept = next(f for f, c in zip(firsts, tried, strict=True) if c is best)
+    if failure is None and not kept["a"].converged:
+        # the normalisation's A is another start's (A_from names it): the kept start's failed A is not used
+        for r in kept["runs"]:
+            if r.label.startswith("A: ") and not r.converged:
+                r.superseded = True
+        log.note(f"run A from the kept start ({kept['tag']}) ended {kept['a'].status}; Eq. 9 is normalised by "
+                 f"run A from {norm['A_from']}, so it is superseded")
     log.note("starts (W0, T0 -> W, objective): " + ", ".join(
         f"{c['summary']['initial_weight_N']:g} N, {c['summary']['initial_lift_time_s']:g} s -> "
         + ("no run C" if c["summary"]["weight_N"] is None else
