@@ -32,7 +32,9 @@ def test_min_effort_keeps_the_best_clean_start_and_lists_every_start() -> None:
     # the runs of the kept start come last and count; the others stay in the log, superseded
     assert not sol.runs[-1].superseded and sol.runs[-1].label.startswith("min effort from T0 = ")
     kept_label = f"min effort from T0 = {kept[0]['initial_lift_time_s']:g} s"
-    assert all(r.superseded != r.label.startswith(kept_label) for r in sol.runs)
+    assert all(r.superseded for r in sol.runs if not r.label.startswith(kept_label))
+    # within the kept start only a failed run is superseded (a refinement re-solve repeated cold, see Refiner)
+    assert all(not r.converged for r in sol.runs if r.label.startswith(kept_label) and r.superseded)
     # the starts do reach different optima here, so the choice matters (not a vacuous test)
     assert np.ptp([s["objective"] for s in sol.starts]) > 0.01
 
