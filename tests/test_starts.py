@@ -32,7 +32,9 @@ def test_min_effort_keeps_the_best_clean_start_and_lists_every_start() -> None:
     # the runs of the kept start come last and count; the others stay in the log, superseded
     assert not sol.runs[-1].superseded and sol.runs[-1].label.startswith("min effort from T0 = ")
     kept_label = f"min effort from T0 = {kept[0]['initial_lift_time_s']:g} s"
-    assert all(r.superseded != r.label.startswith(kept_label) for r in sol.runs)
+    assert all(r.superseded for r in sol.runs if not r.label.startswith(kept_label))
+    # within the kept start only a failed run is superseded (a refinement re-solve repeated cold, see Refiner)
+    assert all(not r.converged for r in sol.runs if r.label.startswith(kept_label) and r.superseded)
     # the starts do reach different optima here, so the choice matters (not a vacuous test)
     assert np.ptp([s["objective"] for s in sol.starts]) > 0.01
 
@@ -79,6 +81,35 @@ def test_max_weight_starts_share_one_normalisation_and_keep_the_lowest_objective
     assert all(r.superseded for r in sol.runs if kept_tag not in r.label)
     assert kept_tag in sol.runs[-1].label and sol.runs[-1].label.startswith("C: Eq. 9")
     assert not sol.runs[-1].superseded
+
+
+
+def test_a_failed_run_a_of_the_kept_start_does_not_seal_the_solution(monkeypatch, capsys) -> None:
+    """The kept start's own run A is not used when Eq. 9 is normalised by another start's A: its failure is
+    superseded, not a seal. Forced here by reporting start 2's A and start 1's C as failed (same points)."""
+    import liftpin.solve as solve
+
+    real = solve._run
+    fail = ("A: min effort from W0 = 50 N, T0 = 2 s", "C: Eq. 9 from W0 = 50 N, T0 = 1 s")
+
+    def run(label, *args, **kwargs):
+        out = real(label, *args, **kwargs)
+        if label.startswith(fail):
+            out.status = "Maximum_Iterations_Exceeded"
+        return out
+
+    monkeypatch.setattr(solve, "_run", run)
+    data = small_2d_lift("max_weight_failed_a")
+    data["solver"] = dict(data["solver"], initial_lift_times_s=[1.0, 2.0])
+    sol = predict(task_from_dict(data), progress=True)
+    kept = [s for s in sol.starts if s["kept"]]
+    assert len(kept) == 1 and kept[0]["initial_lift_time_s"] == 2.0
+    assert sol.normalization["A_from"] == "W0 = 50 N, T0 = 1 s"
+    failed_a = [r for r in sol.runs if r.label.startswith(fail[0])]
+    assert failed_a and all(r.superseded and not r.converged for r in failed_a)
+    assert sol.success, sol.reason()
+    out = capsys.readouterr().out
+    assert "run A from the kept start (W0 = 50 N, T0 = 2 s) ended Maximum_Iterations_Exceeded" in out
 
 
 @pytest.mark.parametrize(("edit", "field", "why"), [
