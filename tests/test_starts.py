@@ -83,7 +83,6 @@ def test_max_weight_starts_share_one_normalisation_and_keep_the_lowest_objective
     assert not sol.runs[-1].superseded
 
 
-
 def test_a_failed_run_a_of_the_kept_start_does_not_seal_the_solution(monkeypatch, capsys) -> None:
     """The kept start's own run A is not used when Eq. 9 is normalised by another start's A: its failure is
     superseded, not a seal. Forced here by reporting start 2's A and start 1's C as failed (same points)."""
