@@ -65,7 +65,13 @@ def test_assembled_derivatives_equal_casadi_own(model: str, motion: dict, rng) -
     blocks = sorted({b.name for b in prob.blocks})
     prob.set_constraint_times({0.23: {blocks[0]}, 0.61: set(blocks[1:3])})
     assert prob.row_mask()[:, np.searchsorted(prob.node_s, 0.23)].sum() < len(prob.node_names)
+    if prob.stand_up is not None:  # and constraint-only nodes of the standing-up phase
+        prob.stand_up.set_constraint_times({0.37: {"strength_upper"}, 0.9: {"cop_in_foot", "toe_strength"}})
     built, names = prob.build()
+    if prob.stand_up is not None:
+        assert sum(n.startswith("stand_up_s=0.37000:strength_upper[") for n in names) == len(
+            prob.block_rows("strength_upper"))
+        assert not [n for n in names if n.startswith("stand_up_s=0.37000:") and "strength_upper" not in n]
     ref = _reference(prob, names)
     for _ in range(2):
         x = _point(prob, rng)

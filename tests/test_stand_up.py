@@ -11,7 +11,7 @@ import pytest
 from liftpin.exceptions import LiftpinError
 from liftpin.problem.lift_problem import LiftProblem
 from liftpin.problem.splines import trapezoid_weights
-from liftpin.problem.stand_up import N_CTRL
+from liftpin.problem.stand_up import BOX_BLOCKS, N_CTRL, N_NODES
 from liftpin.results import task_dict
 from liftpin.solve import predict
 from liftpin.subject import GRAVITY_M_S2, load_subject, reference_subject
@@ -106,11 +106,14 @@ def reference_with_stand_up():
 
 
 def test_reference_with_stand_up_is_clean_on_its_check_grid(reference_with_stand_up) -> None:
-    """The phase is held between its nodes: every held row within its block's tolerance on 101 samples."""
-    _, _, sol = reference_with_stand_up
+    """The phase is held between its nodes: every held row within its block's tolerance on its check grid
+    (check_per_interval samples per node interval and the 101 samples of stand_up.csv)."""
+    task, subject, sol = reference_with_stand_up
     assert sol.success, sol.reason()
     check = sol.stand_up["check"]
-    assert check["points"] == 101 and check["beyond_tolerance"] == []
+    grid = LiftProblem(task, subject).stand_up.check_times()
+    assert len(grid) >= task.solver.check_per_interval * 15 + 1 and np.isin(np.linspace(0, 1, 101), grid).all()
+    assert check["points"] == len(grid) and check["beyond_tolerance"] == []
     assert max(check["max_excess_by_constraint"].values()) <= 1e-6
 
 
@@ -196,3 +199,36 @@ def test_independent_check_of_the_standing_up(reference_with_stand_up, tmp_path)
     assert float(rows["centre of pressure inside the foot"].worst.split()[0]) >= 0.0
     toe = next(r for c, r in rows.items() if c.startswith("toe torque"))
     assert float(toe.worst.split()[0]) <= float(toe.limit.split()[1]) + 1e-3
+
+
+def test_stand_up_phase_is_refined_between_its_nodes() -> None:
+    """The between-node check of the standing-up phase asks for constraint-only nodes where a held row exceeds its
+    tolerance (each holding only the blocks exceeded there, never a box block), and they join the NLP with
+    objective weight 0; at a point that violates rows between the nodes (a point inside the variable bounds, not a
+    solution)."""
+    data = small_2d_lift("up")
+    data["motion"] = dict(data["motion"], stand_up=True, stand_up_time_s=1.2)
+    prob = LiftProblem(task_from_dict(data), reference_subject())
+    up = prob.stand_up
+    lbx, ubx = prob.bounds()
+    x = np.where(np.isfinite(lbx), lbx, -1.0) + (np.where(np.isfinite(ubx), ubx, 1.0)
+                                               - np.where(np.isfinite(lbx), lbx, -1.0)) * 0.37
+    weights0 = up.weights.copy()
+    new = up.refinement_times(x)
+    assert new and all(0.0 <= t <= 1.0 for t in new)
+    assert not set().union(*new.values()) & set(BOX_BLOCKS)
+    rows = {b: prob.block_rows(b) for b in set().union(*new.values())}
+    for t, blocks in new.items():  # each block named at a time is beyond its tolerance there
+        margin = up.margin(x, np.array([t]))[:, 0]
+        assert any((margin[rows[b]] > up.row_check_tol[rows[b]]).any() for b in blocks)
+    between = {t: b for t, b in new.items() if np.min(np.abs(up.objective_s - t)) > 1e-9}
+    assert between  # the objective nodes hold every block: only times between them become nodes
+    prob.add_refinements(prob.pending_refinements(x))
+    assert set(between) <= set(up.extra) and len(up.s) == N_NODES + len(up.extra)
+    np.testing.assert_array_equal(up.weights[np.isin(up.s, up.objective_s)], weights0)
+    assert not up.weights[~np.isin(up.s, up.objective_s)].any()
+    _, names = prob.build()
+    t, blocks = next(iter(between.items()))
+    held = {n.split(":", 1)[1].split("[")[0] for n in names if n.startswith(f"stand_up_s={t:.5f}:")}
+    assert held == set(up.extra[min(up.extra, key=lambda v: abs(v - t))]) >= set(blocks)
+    assert not set(up.refinement_times(x)) & set(between)  # a time held already is not asked for again

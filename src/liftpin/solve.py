@@ -290,11 +290,11 @@ class Refiner:
         if not sv.refine:
             return runs, built
         for _ in range(sv.max_refinements):
-            new = self.prob.refinement_times(run.x)
-            if not new:
+            new = self.prob.pending_refinements(run.x)  # the lift's and the standing-up phase's
+            if not len(new):
                 break
             t0 = time.perf_counter()
-            self.prob.add_constraint_times(new)
+            self.prob.add_refinements(new)
             built, _ = self.prob.build(WARM_START)
             self.build_s += time.perf_counter() - t0
             self.rounds += 1
@@ -361,14 +361,14 @@ def _runs_a_and_b(tag: str, built, x0: np.ndarray, lbx: np.ndarray, ubx: np.ndar
     marked superseded. ``tag`` follows the run labels (``" from W0 = …"`` for one of several starts). Returns the
     runs, A's and B's last runs and the last built problem."""
     runs, built = _run_refined(f"A: min effort{tag}", built, x0, [1.0, 0.0], lbx, ubx, log, refine)
-    run_a, grid_a, built_a = runs[-1], dict(prob.extra), built
+    run_a, grid_a, built_a = runs[-1], prob.grid, built
     mine, built = _run_refined(f"B: max weight{tag}", built, run_a.x, [TIE_BREAK, 1.0], lbx, ubx, log, refine)
     if not mine[-1].converged:
         for r in mine:
             r.superseded = True
         log.note(f"run B{tag} ended {mine[-1].status} from run A's solution; repeating it from the initial guess")
         runs += mine
-        prob.set_constraint_times(grid_a)
+        prob.set_grid(grid_a)
         mine, built = _run_refined(f"B: max weight{tag} (from the initial guess)", built_a, x0, [TIE_BREAK, 1.0],
                                    lbx, ubx, log, refine)
     return runs + mine, run_a, mine[-1], built
@@ -390,10 +390,10 @@ def _best_start(built, starts: list[tuple[float, float, np.ndarray]], lbx: np.nd
     failed or unclean start only if every start is), restores its grid and puts its runs last; the runs of the
     other starts stay in the log, marked superseded. ``starts`` in the returned normalisation lists every start:
     its initial lift time, objective, final lift time, whether it was clean, and which one was kept."""
-    grid0, built0 = dict(prob.extra), built
+    grid0, built0 = prob.grid, built
     tried = []
     for _w0, t0, x0 in starts:
-        prob.set_constraint_times(grid0)
+        prob.set_grid(grid0)
         mine, built_k = _run_refined(f"min effort from T0 = {t0:g} s", built0, x0, [1.0, 0.0], lbx, ubx, log,
                                      refine)
         tried.append(_finished_start(prob, mine, built_k, {"initial_lift_time_s": t0}))
@@ -408,11 +408,11 @@ def _finished_start(prob: LiftProblem, runs: list[SolverRun], built, summary: di
     """One start's record: its runs, grid and built problem, and its summary completed with the last run's
     objective, lift time [s] and whether it converged clean on the check grid."""
     final = runs[-1]
-    clean = bool(final.converged and not prob.refinement_times(final.x))
+    clean = bool(final.converged and not len(prob.pending_refinements(final.x)))
     summary.update({"objective": final.objective, "lift_time_s": float(final.x[prob.layout.t_index]),
                     "clean": clean})
     return {"key": (not clean, final.objective if np.isfinite(final.objective) else np.inf),
-            "runs": runs, "grid": dict(prob.extra), "built": built, "summary": summary}
+            "runs": runs, "grid": prob.grid, "built": built, "summary": summary}
 
 
 def _keep_best(prob: LiftProblem, tried: list[dict]) -> dict:
@@ -424,7 +424,7 @@ def _keep_best(prob: LiftProblem, tried: list[dict]) -> dict:
         if c is not best:
             for r in c["runs"]:
                 r.superseded = True
-    prob.set_constraint_times(best["grid"])
+    prob.set_grid(best["grid"])
     return best
 
 
@@ -446,16 +446,16 @@ def _best_start_max_weight(built, starts: list[tuple[float, float, np.ndarray]],
     :func:`_keep_best`); a failed A of the kept start is then superseded (the normalisation's A is another
     start's). The normalisation names the starts of its A and B (``A_from``, ``B_from``); ``starts``
     lists every start with its A effort, B weight, C objective, weight and lift time."""
-    grid0, built0 = dict(prob.extra), built
+    grid0, built0 = prob.grid, built
     lay = prob.layout
     firsts = []
     for w0, t0, x0 in starts:
         tag = f"W0 = {w0:g} N, T0 = {t0:g} s"
-        prob.set_constraint_times(grid0)
+        prob.set_grid(grid0)
         runs, run_a, run_b, built_k = _runs_a_and_b(f" from {tag}", built0, x0, lbx, ubx, prob, log, refine)
         f = built_k.functions["f"]
         firsts.append({"tag": tag, "w0": w0, "t0": t0, "a": run_a, "b": run_b, "runs": runs, "built": built_k,
-                       "grid": dict(prob.extra), "effort_A": float(f(run_a.x, [1.0, 0.0])),
+                       "grid": prob.grid, "effort_A": float(f(run_a.x, [1.0, 0.0])),
                        "effort_B": float(f(run_b.x, [1.0, 0.0])), "weight_A_N": lay.weight_N(run_a.x),
                        "weight_B_N": lay.weight_N(run_b.x)})
     with_a = [c for c in firsts if c["a"].converged]
@@ -484,7 +484,7 @@ def _best_start_max_weight(built, starts: list[tuple[float, float, np.ndarray]],
         summary = {"initial_weight_N": c["w0"], "initial_lift_time_s": c["t0"], "effort_A": c["effort_A"],
                    "weight_B_N": c["weight_B_N"]}
         if failure is None and c["b"].converged:
-            prob.set_constraint_times(c["grid"])
+            prob.set_grid(c["grid"])
             mine, built_k = _run_refined(f"C: Eq. 9 from {c['tag']}", c["built"], c["b"].x,
                                          [norm["c_effort"], norm["c_weight"]], lbx, ubx, log, refine)
             c["runs"] += mine
@@ -675,7 +675,7 @@ def _solution(prob: LiftProblem, built, runs: list[SolverRun], norm: dict, failu
         viol = sorted(viol + between, key=lambda v: -v.amount)
     check["beyond_tolerance"] = [v.name for v in between]
     stand_up = None
-    if prob.stand_up is not None:  # its own check grid: held to the same tolerances, not refined
+    if prob.stand_up is not None:  # its own check grid, refined and held to the same tolerances
         check_up = prob.stand_up.check(final.x)
         stand_up = prob.stand_up.summary(final.x, check_up)
         if task.solver.refine:

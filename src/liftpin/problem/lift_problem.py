@@ -40,6 +40,7 @@ from liftpin.problem.blocks import Block, disable, stack
 from liftpin.problem.constraints import NODE_CONSTRAINTS
 from liftpin.problem.flavour import Flavour
 from liftpin.problem.nlp import BuiltNLP, GlobalTerms, NodeGroup, NodeTerms, build_named
+from liftpin.problem.refinement import Refinements, merged_grid, refinement_times
 from liftpin.problem.sagittal import Sagittal
 from liftpin.problem.spatial import Spatial
 from liftpin.problem.splines import SplineBasis, basis, node_entries, trapezoid_weights
@@ -121,12 +122,6 @@ class Layout:
     def weight_N(self, x: np.ndarray) -> float:  # noqa: N802
         """Total box weight [N] of ``x``."""
         return float(self.loads_N(x).sum())
-
-
-def _merge_time(times: dict[float, set[str]], t: float, blocks: Iterable[str]) -> None:
-    """Add ``blocks`` to the entry of ``times`` within 1e-9 of ``t`` (a new entry at ``t`` if none)."""
-    near = [o for o in times if abs(o - t) <= 1e-9]
-    times.setdefault(near[0] if near else t, set()).update(blocks)
 
 
 class LiftProblem:
@@ -221,12 +216,8 @@ class LiftProblem:
         """Hold the blocks of ``new`` (normalised time -> block names) at those times as well: a time within 1e-9
         of a constraint-only node adds the blocks to that node; one within 1e-9 of an objective or pinned node
         (which holds every block) adds nothing."""
-        merged = {t: set(b) for t, b in self.extra.items()}
-        everywhere = np.array(sorted(set(self.objective_s.tolist()) | set(self.pinned_s)))
-        for t, blocks in new.items():
-            if np.min(np.abs(everywhere - t)) <= 1e-9:
-                continue  # an objective or pinned node holds every block already
-            _merge_time(merged, float(t), blocks)
+        everywhere = sorted(set(self.objective_s.tolist()) | set(self.pinned_s))
+        merged = merged_grid(self.extra, new, everywhere)
         self.set_constraint_times(merged)
 
     def block_rows(self, name: str) -> np.ndarray:
@@ -359,66 +350,38 @@ class LiftProblem:
         return np.where(np.isnan(g), np.inf, out)
 
     def refinement_times(self, x: np.ndarray) -> dict[float, set[str]]:
-        """Constraint-only nodes to add, as normalised time -> the blocks to hold there: on the check grid, the
-        local peaks of every row that exceeds its bound by more than its check tolerance, each placed by a
-        bounded search for the row's maximum between the neighbouring samples; the row's block is held at that
-        time (a time already on the grid where the block is not held adds it there). Empty when no row is
-        violated beyond its tolerance."""
-        s = self.check_times()
-        rows = np.flatnonzero(np.isfinite(self.row_check_tol))
-        margin = self.margin(x, s)[rows]
-        known = self.spline.s
-        found: list[tuple[int, int]] = []  # (row, check sample of one of its peaks)
-        for r, row in zip(rows, margin, strict=True):
-            bad = row > self.row_check_tol[r]
-            if not bad.any():
-                continue
-            peaks = np.flatnonzero(bad & (row >= np.roll(row, 1)) & (row >= np.roll(row, -1)))
-            peaks = np.union1d(peaks, [i for i in (0, len(s) - 1) if bad[i]])
-            found += [(int(r), int(i)) for i in peaks]
-        out: dict[float, set[str]] = {}
-        for (r, _), t in zip(found, self._peak_times(x, found, s), strict=True):
-            block = self._row_block[r]
-            k = int(np.argmin(np.abs(known - t)))
-            if abs(known[k] - t) <= 1e-9:
-                if self.node_blocks[k] is None or block in self.node_blocks[k]:
-                    continue  # held there already
-                t = float(known[k])
-            _merge_time(out, t, {block})
-        return out
+        """Constraint-only nodes to add to the lift, as normalised time -> the blocks to hold there: on the check
+        grid, the local peaks of every row that exceeds its bound by more than its check tolerance
+        (:func:`liftpin.problem.refinement.refinement_times`). Empty when no row is violated beyond its
+        tolerance."""
+        return refinement_times(lambda s: self.margin(x, s), self.check_times(), self.row_check_tol,
+                                self._row_block, self.spline.s, self.node_blocks)
 
-    def _peak_times(self, x: np.ndarray, found: list[tuple[int, int]], s: np.ndarray,
-                    xtol: float = 1e-9) -> list[float]:
-        """For each (row, check sample ``i``) of ``found``, the time of the row's largest margin between the
-        samples around ``s[i]``: a golden-section search of all of them at once (one batched evaluation per
-        step), kept only where it beats the sample itself; the sample itself at the ends of the lift."""
-        if not found:
-            return []
-        rows = np.array([r for r, _ in found])
-        at = np.array([s[i] for _, i in found])
-        interior = np.array([0 < i < len(s) - 1 for _, i in found])
-        lo = np.array([s[max(i - 1, 0)] for _, i in found])
-        hi = np.array([s[min(i + 1, len(s) - 1)] for _, i in found])
-        cols = np.arange(len(found))
+    def pending_refinements(self, x: np.ndarray) -> Refinements:
+        """The constraint-only nodes the between-node check of ``x`` asks for, in the lift and in the standing-up
+        phase (:meth:`refinement_times`, :meth:`StandUp.refinement_times`); empty when ``x`` is clean on both
+        check grids."""
+        up = {} if self.stand_up is None else self.stand_up.refinement_times(x)
+        return Refinements(self.refinement_times(x), up)
 
-        def value(t: np.ndarray) -> np.ndarray:
-            return self.margin(x, t)[rows, cols]
+    def add_refinements(self, new: Refinements) -> None:
+        """Hold the constraint-only nodes of ``new`` as well (:meth:`add_constraint_times` for the lift, its
+        counterpart for the standing up)."""
+        self.add_constraint_times(new.lift)
+        if new.stand_up:
+            self.stand_up.add_constraint_times(new.stand_up)
 
-        ratio = (np.sqrt(5.0) - 1.0) / 2.0
-        c, d = hi - ratio * (hi - lo), lo + ratio * (hi - lo)
-        fc, fd = value(c), value(d)
-        while np.max(hi - lo) > xtol:
-            left = fc >= fd  # the maximum lies in [lo, d]
-            hi = np.where(left, d, hi)
-            lo = np.where(left, lo, c)
-            c_new, d_new = hi - ratio * (hi - lo), lo + ratio * (hi - lo)
-            f_new = value(np.where(left, c_new, d_new))
-            c, d = np.where(left, c_new, d), np.where(left, c, d_new)
-            fc, fd = np.where(left, f_new, fd), np.where(left, fc, f_new)
-        best = np.where(fc >= fd, c, d)
-        better = np.maximum(fc, fd) >= value(at)
-        return [float(b) if inside and ok else float(a) for a, b, inside, ok in zip(at, best, interior, better,
-                                                                                      strict=True)]
+    @property
+    def grid(self) -> Refinements:
+        """The constraint-only nodes of both phases now (a copy), to restore with :meth:`set_grid`."""
+        return Refinements({t: set(b) for t, b in self.extra.items()},
+                           {} if self.stand_up is None else {t: set(b) for t, b in self.stand_up.extra.items()})
+
+    def set_grid(self, grid: Refinements) -> None:
+        """Hold exactly the constraint-only nodes of ``grid`` (:attr:`grid`), in both phases."""
+        self.set_constraint_times(grid.lift)
+        if self.stand_up is not None:
+            self.stand_up.set_constraint_times(grid.stand_up)
 
     # ----------------------------------------------------------------------------------------------------------
     def global_blocks(self, x: ca.SX) -> list[Block]:
@@ -594,14 +557,14 @@ class LiftProblem:
         p = ca.SX.sym("p", 2)
         a, b, e = maps = self.node_maps()
         glob, glob_names = self.global_terms(x, p, maps)
-        main = np.array([k for k, held in enumerate(self.node_blocks) if held is None], dtype=int)
+        # the blocks held at every node of the NLP: the lift's, then the standing-up phase's (None: all of them)
+        held_at = self.node_blocks + ([] if self.stand_up is None else self.stand_up.node_blocks)
+        main = np.array([k for k, held in enumerate(held_at) if held is None], dtype=int)
         groups = []
-        for name in sorted(set().union(*[held for held in self.node_blocks if held is not None])):
-            at = np.array([k for k, held in enumerate(self.node_blocks) if held is not None and name in held])
+        for name in sorted(set().union(*[held for held in held_at if held is not None])):
+            at = np.array([k for k, held in enumerate(held_at) if held is not None and name in held])
             groups.append(NodeGroup(name, self.block_function(name), self.block_rows(name), at))
         a, b, e, weights, lbg, ubg, labels = self.all_nodes(maps)
-        if self.stand_up is not None:  # its nodes follow the lift's, every row and the objective at each
-            main = np.concatenate([main, len(self.weights) + np.arange(len(self.stand_up.weights))])
         nodes = NodeTerms(self.node_function, a, b, e, weights, lbg, ubg,
                           n_var=self.flavour.nz_variables, groups=groups, main_nodes=main)
         return build_named(x, p, nodes, self.node_names, glob, glob_names, self.task.solver,

@@ -14,12 +14,16 @@ Its own cubic B-spline ``R`` [:data:`N_CTRL` x (joints + channels)] over the pha
   (strength, foot contact, balance, toes, feet, posture); the blocks of the box (:data:`BOX_BLOCKS`) are free,
   as it stays on the table. The effort of every node enters the objective with the lift's own integrand:
   ``∫₀ᵀ effort dt + ∫_T^{T+T_up} effort dt``.
-- **Between nodes:** :meth:`StandUp.check` measures every held row on :data:`CHECK_SAMPLES` samples of the
-  phase (reported, and beyond a block's tolerance it seals the solution); the phase is not refined.
+- **Between nodes:** as in the lift, :meth:`StandUp.check` measures every held row on the phase's check grid
+  (:meth:`StandUp.check_times`: ``solver.check_per_interval`` samples per node interval and the 101 samples of
+  ``stand_up.csv``); with ``solver.refine`` the solve adds constraint-only nodes where a row exceeds its block's
+  tolerance (:meth:`StandUp.refinement_times`, each holding only the blocks exceeded there, objective weight 0)
+  and re-solves, and a row still beyond its tolerance seals the solution.
 """
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Mapping
 from typing import TYPE_CHECKING
 
 import casadi as ca
@@ -27,14 +31,15 @@ import numpy as np
 from scipy import sparse
 
 from liftpin.problem.blocks import Block
+from liftpin.problem.refinement import merged_grid, refinement_times
 from liftpin.problem.splines import basis, trapezoid_weights
 
 if TYPE_CHECKING:
     from liftpin.problem.lift_problem import LiftProblem
 
 N_CTRL = 8  # control points of the standing-up spline (3 tied to the set-down, 3 static at the end, 2 free)
-N_NODES = 16  # nodes of its grid, σ = 0 .. 1
-CHECK_SAMPLES = 101  # its between-node check grid
+N_NODES = 16  # objective nodes of its grid, σ = 0 .. 1
+OUTPUT_SAMPLES = 101  # the samples of stand_up.csv, part of its between-node check grid
 BOX_BLOCKS = ("box_clears_body", "box_above_floor", "box_clears_table", "hand_distance", "box_level",
               "box_facing_forward", "experiment_grf")  # free while standing up: the box rests on the table
 ARM_PREFIXES = ("shoulder", "elbow", "forearm", "wrist")  # free at the upright end
@@ -45,19 +50,58 @@ class StandUp:
 
     def __init__(self, prob: LiftProblem) -> None:
         self.prob = prob
-        self.s = np.linspace(0.0, 1.0, N_NODES)
-        self.weights = trapezoid_weights(self.s)
-        self.basis = basis(N_CTRL, self.s)
+        self.objective_s = np.linspace(0.0, 1.0, N_NODES)
         fl = prob.flavour
         joints = {j.name: j for j in prob.loaded.skeleton.joints}
         self.upright = [k for k, name in enumerate(fl.independent)
                         if joints[name].kind == "revolute" and not name.startswith(ARM_PREFIXES)]
         self.held = np.array([b not in BOX_BLOCKS for b in prob._row_block])
+        # between-node tolerance of each row; inf for the rows the phase does not hold
+        self.row_check_tol = np.where(self.held, prob.row_check_tol, np.inf)
+        self.set_constraint_times({})
 
     # --- the node grid --------------------------------------------------------------------------------------
-    @property
-    def labels(self) -> list[str]:
-        return [f"stand_up{k}" for k in range(N_NODES)]
+    def set_constraint_times(self, extra: Mapping[float, Iterable[str]]) -> None:
+        """The phase's nodes: its objective nodes (every held row, trapezoid weights) and the constraint-only
+        nodes ``extra`` (normalised time σ -> the blocks held there, objective weight 0)."""
+        self.extra = {float(t): frozenset(b) for t, b in sorted(extra.items())}
+        self.s = np.union1d(self.objective_s, np.array(sorted(self.extra), dtype=float))
+        on_objective = np.searchsorted(self.s, self.objective_s)
+        self.weights = np.zeros(len(self.s))
+        self.weights[on_objective] = trapezoid_weights(self.objective_s)
+        self.basis = basis(N_CTRL, self.s)
+        k_obj = {int(k): i for i, k in enumerate(on_objective)}
+        self.labels = [f"stand_up{k_obj[k]}" if k in k_obj else f"stand_up_s={v:.5f}" for k, v in enumerate(self.s)]
+        # the blocks held at each node (None: all of them)
+        self.node_blocks: list[frozenset[str] | None] = [None if k in k_obj else self.extra[float(v)]
+                                                         for k, v in enumerate(self.s)]
+
+    def add_constraint_times(self, new: Mapping[float, Iterable[str]]) -> None:
+        """Hold the blocks of ``new`` (σ -> block names) at those times as well, as
+        :meth:`LiftProblem.add_constraint_times` does in the lift."""
+        self.set_constraint_times(merged_grid(self.extra, new, self.objective_s))
+
+    def check_times(self) -> np.ndarray:
+        """The phase's between-node check grid [σ]: ``solver.check_per_interval`` samples per objective-node
+        interval and the :data:`OUTPUT_SAMPLES` samples of ``stand_up.csv``."""
+        fine = np.linspace(0.0, 1.0, self.prob.task.solver.check_per_interval * (N_NODES - 1) + 1)
+        return np.union1d(fine, np.linspace(0.0, 1.0, OUTPUT_SAMPLES))
+
+    def margin(self, x: np.ndarray, s: np.ndarray) -> np.ndarray:
+        """Signed distance of each held row outside its bound [rows x len(s)] at the phase's times ``s`` (the
+        lift's bounds at t = T, without node margins; -inf for the rows the phase does not hold)."""
+        prob = self.prob
+        s = np.asarray(s, dtype=float)
+        g = np.array(prob.node_function.map(len(s))(self.node_inputs(x, s))[0])
+        out = prob.margin_of(g, np.ones(len(s)))
+        out[~self.held] = -np.inf
+        return out
+
+    def refinement_times(self, x: np.ndarray) -> dict[float, set[str]]:
+        """Constraint-only nodes to add to the phase (σ -> the blocks to hold there), found on its check grid as
+        the lift's are (:func:`liftpin.problem.refinement.refinement_times`); empty when it is clean."""
+        return refinement_times(lambda s: self.margin(x, s), self.check_times(), self.row_check_tol,
+                                self.prob._row_block, self.s, self.node_blocks)
 
     def node_maps(self) -> tuple[sparse.csc_matrix, np.ndarray, sparse.csc_matrix]:
         """``z_k = A_k x + b_k + E_k p`` of the phase's nodes (:meth:`LiftProblem.spline_node_maps`): the joints
@@ -66,9 +110,9 @@ class StandUp:
         return self.prob.spline_node_maps(self.basis, lay.r_index, lay.tr_index, loads=False)
 
     def bounds(self) -> tuple[np.ndarray, np.ndarray]:
-        """Node bounds [rows x N_NODES]: the lift's at t = T (with node margins) for the body's rows, free for
+        """Node bounds [rows x nodes]: the lift's at t = T (with node margins) for the body's rows, free for
         the box's."""
-        lb, ub = self.prob.bounds_at(np.ones(N_NODES))
+        lb, ub = self.prob.bounds_at(np.ones(len(self.s)))
         lb[~self.held], ub[~self.held] = -np.inf, np.inf
         return lb, ub
 
@@ -124,10 +168,10 @@ class StandUp:
 
     # --- what it did ----------------------------------------------------------------------------------------
     def check(self, x: np.ndarray) -> dict[str, object]:
-        """The held rows on :data:`CHECK_SAMPLES` samples of the phase: the largest excess per block and the rows
-        beyond their block's tolerance, as ``(name, value, lower, upper)`` at their worst sample."""
+        """The held rows on the phase's check grid (:meth:`check_times`): the largest excess per block and the
+        rows beyond their block's tolerance, as ``(name, value, lower, upper)`` at their worst sample."""
         prob = self.prob
-        s = np.linspace(0.0, 1.0, CHECK_SAMPLES)
+        s = self.check_times()
         at_end = np.ones(len(s))  # the lift's bounds at t = T hold throughout
         g = np.array(prob.node_function.map(len(s))(self.node_inputs(x, s))[0])
         lb, ub = prob.bounds_at(at_end, margins=False)
@@ -139,7 +183,7 @@ class StandUp:
                 per_block[block] = max(per_block.get(block, 0.0), float(excess[i].max()))
         t_up, t_lift = float(x[prob.layout.tr_index]), float(x[prob.layout.t_index])
         beyond = []
-        for i in np.flatnonzero(excess.max(axis=1) > prob.row_check_tol):
+        for i in np.flatnonzero(excess.max(axis=1) > self.row_check_tol):
             k = int(np.argmax(excess[i]))
             beyond.append((f"t={t_lift + s[k] * t_up:.4f}s:stand_up:{prob.node_names[i]}", float(g[i, k]),
                            float(lb[i, k]), float(ub[i, k])))
@@ -158,10 +202,11 @@ class StandUp:
         prob = self.prob
         lay = prob.layout
         z = self.node_inputs(x, self.s)
-        effort = np.array(prob.node_function.map(N_NODES)(z)[1]).ravel()  # T_up · effort at each node
+        effort = np.array(prob.node_function.map(len(self.s))(z)[1]).ravel()  # T_up · effort at each node
         end = lay.return_points(x)[-1, : lay.n]
         return {"time_s": float(x[lay.tr_index]), "effort_integral": float(self.weights @ effort),
                 "end_posture_rad": dict(zip(prob.flavour.independent, map(float, end), strict=True)),
                 "upright_joints": [prob.flavour.independent[j] for j in self.upright],
+                "constraint_only_nodes": len(self.extra),
                 "check": {"points": check["points"], "max_excess_by_constraint": check["max_excess_by_constraint"],
                           "beyond_tolerance": [v[0] for v in check["beyond_tolerance"]]}}
