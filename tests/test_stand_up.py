@@ -91,13 +91,13 @@ def test_stand_up_layout_and_upright_end() -> None:
 
 @pytest.fixture(scope="module")
 def reference_with_stand_up():
-    """The 2D reference task (pipelines/subject8_2d.toml) with a standing-up phase of 1 s: about 35 s. (With a free
-    standing-up time the pipeline's single start ends 2.5e-6 beyond a hip strength row between nodes on the smooth
-    strength model, and is sealed.)"""
+    """The 2D reference task (pipelines/subject8_2d.toml) with a standing-up phase of free duration: about 45 s.
+    (Its run C restarts cold after a failed warm start and needs 12 refinement rounds; with the old default of
+    10 it ended 2.5e-6 beyond a hip strength row between nodes, and was sealed.)"""
     task = load_task(REPO / "pipelines" / "subject8_2d.toml")
     data = task_dict(task)
     data.pop("source", None)
-    data["motion"].update(stand_up=True, stand_up_time_s=1.0)
+    data["motion"].update(stand_up=True)
     data["solver"]["progress"] = False
     task = task_from_dict(data)
     subject = load_subject(task.study.subject)

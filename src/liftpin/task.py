@@ -237,14 +237,17 @@ class Solver:
     """Transcription and IPOPT options. ``compile`` builds the node derivatives as C (cached on disk, a few
     seconds the first time); ``threads`` evaluates the nodes in parallel.
 
-    Between-node check (2D): after each IPOPT run every node constraint is evaluated on a check grid of
+    Between-node check (both flavours; the lift and, with ``motion.stand_up``, the standing-up phase, each on its
+    own grid): after each IPOPT run every node constraint is evaluated on a check grid of
     ``check_per_interval`` samples per node interval (plus the 101-sample output grid). Where a row of a block
     exceeds its bound by more than its tolerance (each constraint block carries its own; ``check_tolerances``
     overrides them by block name; the names are checked by the problem) (rows are normalised:
     torque/strength, force/body weight, metres, radians), the time of that local peak is added as a
     constraint-only node holding that block's rows (each block on its own grid) and the run is repeated from
-    its solution, at most ``max_refinements`` times; a row still beyond its tolerance at the end is a reported
-    violation. Blocks left out of the table are measured on
+    its solution, at most ``max_refinements`` times (per run of the sequence; the reference predictions end clean
+    in at most 9 rounds, and a re-solve that had to restart cold can need more: the 2D reference with
+    ``motion.stand_up`` takes 12); a row still beyond its tolerance at the end is a reported violation. Blocks
+    left out of the table are measured on
     the grid and reported (``result.json`` ``check_grid``), not enforced between nodes. ``refine = false``
     enforces the constraints at the nodes only (as collocation tools do): the check grid is then reported, not
     held to its tolerances.
@@ -279,7 +282,7 @@ class Solver:
     threads: integer(1, 64) = 1
     check_per_interval: integer(1, 200) = 16
     refine: bool = True
-    max_refinements: integer(0, 50) = 10
+    max_refinements: integer(0, 50) = 20
     check_tolerances: dict[str, number(1e-10, 0.1)] = field(default_factory=dict)  # overrides of each block's own
     share_structure: bool = True  # subject's numbers as parameters: one compiled library per model structure
     initial_lift_times_s: numbers(0.1, 10.0) | None = None  # starts [s]; None: the objective's default
