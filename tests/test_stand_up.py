@@ -232,3 +232,22 @@ def test_stand_up_phase_is_refined_between_its_nodes() -> None:
     held = {n.split(":", 1)[1].split("[")[0] for n in names if n.startswith(f"stand_up_s={t:.5f}:")}
     assert held == set(up.extra[min(up.extra, key=lambda v: abs(v - t))]) >= set(blocks)
     assert not set(up.refinement_times(x)) & set(between)  # a time held already is not asked for again
+
+
+@pytest.mark.parametrize("lift", [small_2d_lift, small_3d_lift])
+def test_initial_guess_fills_the_standing_up_phase(lift) -> None:
+    """In both flavours the first run starts the phase at the set-down posture of the lift's guess, at rest, and
+    ramps the legs and trunk to upright (in 3D the phase was left at zeros and the lower time bound before)."""
+    from liftpin.solve import initial_guess
+
+    data = lift("guess")
+    data["motion"] = dict(data["motion"], stand_up=True, stand_up_time_s=1.2)
+    prob = LiftProblem(task_from_dict(data), reference_subject())
+    lay = prob.layout
+    x0 = initial_guess(prob, 150.0, 1.5, progress=False)
+    ret, last = lay.return_points(x0), lay.control_points(x0)[-1]
+    for i in range(3):  # the first three points at the set-down posture: the phase starts there, at rest
+        np.testing.assert_allclose(ret[i, : lay.n], last[: lay.n], atol=1e-12)
+    assert np.abs(last[prob.stand_up.upright]).max() > 0.1  # a set-down posture that is not upright
+    np.testing.assert_allclose(ret[-1, prob.stand_up.upright], 0.0, atol=1e-12)
+    assert x0[lay.tr_index] == 1.2

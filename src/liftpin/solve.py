@@ -169,8 +169,9 @@ def initial_guess(prob: LiftProblem, weight_N: float, duration: float, progress:
     """The starting point of the first run (see the module docstring); with a standing-up phase, its ramp to
     upright from the lift's end (:meth:`liftpin.problem.stand_up.StandUp.initial`)."""
     if prob.flavour.kind == "spatial":
-        return _initial_guess_spatial(prob, progress)
-    x0 = _initial_guess_sagittal(prob, weight_N, duration)
+        x0 = _initial_guess_spatial(prob, progress)
+    else:
+        x0 = _initial_guess_sagittal(prob, weight_N, duration)
     return x0 if prob.stand_up is None else prob.stand_up.initial(x0)
 
 
@@ -191,8 +192,9 @@ def _initial_guess_sagittal(prob: LiftProblem, weight_N: float, duration: float)
 
 def _initial_guess_spatial(prob: LiftProblem, progress: bool) -> np.ndarray:
     """The sagittal10 prediction of the same task (node-only), its sagittal angles on both sides (the 2D spine
-    angle to the lumbar joint), shoulders abducted, an even split of the ground reaction (3D has no standing-up
-    phase: ``motion.stand_up`` is refused there)."""
+    angle to the lumbar joint), shoulders abducted, an even split of the ground reaction. The 2D prediction
+    solves the same task (its starts, and its standing-up phase with ``motion.stand_up``); only its lift is
+    carried over, and :func:`initial_guess` fills the standing-up phase."""
     task = prob.task
     task2 = dataclasses.replace(task, study=dataclasses.replace(task.study, model="sagittal10"),
                                 solver=dataclasses.replace(task.solver, progress=False, refine=False),
