@@ -11,8 +11,8 @@ room inside the limit). No parameter is fitted
 to the experiment. Then the 2D reference from six initial guesses with liftpin's multi-start (one Eq. 9
 normalisation for all starts, the lowest clean objective kept), with and without the standing up.
 
-Run: ``python benchmarks/stand_up.py [--no-readme]`` (about 20 minutes here, most of it the 3D row). Prints a markdown
-table and rewrites the README between ``<!-- stand_up:start -->`` and ``<!-- stand_up:end -->``.
+Run: ``python benchmarks/stand_up.py [--no-readme]`` (about 30 minutes here alone, most of it the 3D row). Prints a
+markdown table and rewrites the README between ``<!-- stand_up:start -->`` and ``<!-- stand_up:end -->``.
 """
 
 from __future__ import annotations
