@@ -40,10 +40,10 @@ from liftpin.problem.blocks import Block, disable, stack
 from liftpin.problem.constraints import NODE_CONSTRAINTS
 from liftpin.problem.flavour import Flavour
 from liftpin.problem.nlp import BuiltNLP, GlobalTerms, NodeGroup, NodeTerms, build_named
-from liftpin.problem.refinement import Refinements, merged_grid, refinement_times
+from liftpin.problem.refinement import Refinements, merged_grid, node_grid, refinement_times
 from liftpin.problem.sagittal import Sagittal
 from liftpin.problem.spatial import Spatial
-from liftpin.problem.splines import SplineBasis, basis, node_entries, trapezoid_weights
+from liftpin.problem.splines import SplineBasis, basis, node_entries
 from liftpin.problem.stand_up import N_CTRL as STAND_UP_CTRL
 from liftpin.problem.stand_up import StandUp
 from liftpin.subject import Subject
@@ -194,18 +194,11 @@ class LiftProblem:
         if not isinstance(extra, Mapping):
             extra = {float(t): frozenset(self._row_block) for t in extra}
         self.extra = {float(t): frozenset(b) for t, b in sorted(extra.items())}
-        s_all = np.union1d(np.union1d(self.objective_s, self.extra_s), self.pinned_s)
-        self.spline: SplineBasis = basis(self.layout.n_ctrl, s_all)
-        on_objective = np.searchsorted(s_all, self.objective_s)
-        self.weights = np.zeros(len(s_all))
-        self.weights[on_objective] = trapezoid_weights(self.objective_s)
-        self.node_lbg, self.node_ubg = self.bounds_at(s_all)
-        k_obj = {int(k): i for i, k in enumerate(on_objective)}
-        self.node_labels = [f"node{k_obj[k]}" if k in k_obj else f"s={v:.5f}" for k, v in enumerate(s_all)]
-        every = set(self.objective_s.tolist()) | set(self.pinned_s)
-        # the blocks held at each node (None: all of them)
-        self.node_blocks: list[frozenset[str] | None] = [None if v in every else self.extra[float(v)]
-                                                         for v in s_all]
+        grid = node_grid(self.objective_s, self.extra, self.pinned_s, "node", "s=")
+        self.spline: SplineBasis = basis(self.layout.n_ctrl, grid.s)
+        self.weights, self.node_labels = grid.weights, grid.labels
+        self.node_lbg, self.node_ubg = self.bounds_at(grid.s)
+        self.node_blocks: list[frozenset[str] | None] = grid.node_blocks  # the blocks held at each node (None: all)
 
     @property
     def extra_s(self) -> np.ndarray:
@@ -374,8 +367,7 @@ class LiftProblem:
     @property
     def grid(self) -> Refinements:
         """The constraint-only nodes of both phases now (a copy), to restore with :meth:`set_grid`."""
-        return Refinements({t: set(b) for t, b in self.extra.items()},
-                           {} if self.stand_up is None else {t: set(b) for t, b in self.stand_up.extra.items()})
+        return Refinements(dict(self.extra), {} if self.stand_up is None else dict(self.stand_up.extra))
 
     def set_grid(self, grid: Refinements) -> None:
         """Hold exactly the constraint-only nodes of ``grid`` (:attr:`grid`), in both phases."""

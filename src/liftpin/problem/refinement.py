@@ -9,10 +9,12 @@ phase does not hold). Times are the phase's own normalised times (0 .. 1).
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
+
+from liftpin.problem.splines import trapezoid_weights
 
 Margin = Callable[[np.ndarray], np.ndarray]
 
@@ -22,12 +24,40 @@ class Refinements:
     """Constraint-only nodes of a lift problem, phase by phase: normalised time -> the blocks held there, in the
     lift (``s = t/T``) and in the standing-up phase after it (``σ = (t - T)/T_up``, ``motion.stand_up``)."""
 
-    lift: dict[float, set[str]]
-    stand_up: dict[float, set[str]] = field(default_factory=dict)
+    lift: Mapping[float, Iterable[str]]
+    stand_up: Mapping[float, Iterable[str]] = field(default_factory=dict)
 
     def __len__(self) -> int:
         """The number of nodes, in both phases."""
         return len(self.lift) + len(self.stand_up)
+
+
+@dataclass(frozen=True)
+class NodeGrid:
+    """The nodes of one spline phase: normalised times ``s``, objective weights (trapezoid rule over the
+    objective nodes, 0 elsewhere), labels, and the blocks held at each node (None: every block)."""
+
+    s: np.ndarray
+    weights: np.ndarray
+    labels: list[str]
+    node_blocks: list[frozenset[str] | None]
+
+
+def node_grid(objective_s: np.ndarray, extra: Mapping[float, frozenset[str]], everywhere: Sequence[float],
+              label: str, extra_label: str) -> NodeGrid:
+    """The nodes of a phase: its objective nodes (labelled ``<label><k>``), the times of ``everywhere`` (every
+    block, no objective weight) and the constraint-only nodes ``extra`` (time -> the blocks held there); the last
+    two labelled ``<extra_label><time>``. The lift (:meth:`LiftProblem.set_constraint_times`) and the standing up
+    (:meth:`StandUp.set_constraint_times`) share it."""
+    s = np.union1d(np.union1d(objective_s, np.array(sorted(extra), dtype=float)), np.asarray(everywhere, float))
+    on_objective = np.searchsorted(s, objective_s)
+    weights = np.zeros(len(s))
+    weights[on_objective] = trapezoid_weights(objective_s)
+    k_obj = {int(k): i for i, k in enumerate(on_objective)}
+    labels = [f"{label}{k_obj[k]}" if k in k_obj else f"{extra_label}{v:.5f}" for k, v in enumerate(s)]
+    every = set(np.asarray(objective_s, float).tolist()) | {float(t) for t in everywhere}
+    node_blocks = [None if v in every else extra[float(v)] for v in s]
+    return NodeGrid(s, weights, labels, node_blocks)
 
 
 def merge_time(times: dict[float, set[str]], t: float, blocks: Iterable[str]) -> None:

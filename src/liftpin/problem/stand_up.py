@@ -31,8 +31,8 @@ import numpy as np
 from scipy import sparse
 
 from liftpin.problem.blocks import Block
-from liftpin.problem.refinement import merged_grid, refinement_times
-from liftpin.problem.splines import basis, trapezoid_weights
+from liftpin.problem.refinement import merged_grid, node_grid, refinement_times
+from liftpin.problem.splines import basis
 
 if TYPE_CHECKING:
     from liftpin.problem.lift_problem import LiftProblem
@@ -65,16 +65,10 @@ class StandUp:
         """The phase's nodes: its objective nodes (every held row, trapezoid weights) and the constraint-only
         nodes ``extra`` (normalised time σ -> the blocks held there, objective weight 0)."""
         self.extra = {float(t): frozenset(b) for t, b in sorted(extra.items())}
-        self.s = np.union1d(self.objective_s, np.array(sorted(self.extra), dtype=float))
-        on_objective = np.searchsorted(self.s, self.objective_s)
-        self.weights = np.zeros(len(self.s))
-        self.weights[on_objective] = trapezoid_weights(self.objective_s)
+        grid = node_grid(self.objective_s, self.extra, (), "stand_up", "stand_up_s=")
+        self.s, self.weights, self.labels = grid.s, grid.weights, grid.labels
         self.basis = basis(N_CTRL, self.s)
-        k_obj = {int(k): i for i, k in enumerate(on_objective)}
-        self.labels = [f"stand_up{k_obj[k]}" if k in k_obj else f"stand_up_s={v:.5f}" for k, v in enumerate(self.s)]
-        # the blocks held at each node (None: all of them)
-        self.node_blocks: list[frozenset[str] | None] = [None if k in k_obj else self.extra[float(v)]
-                                                         for k, v in enumerate(self.s)]
+        self.node_blocks: list[frozenset[str] | None] = grid.node_blocks  # the blocks held at each node (None: all)
 
     def add_constraint_times(self, new: Mapping[float, Iterable[str]]) -> None:
         """Hold the blocks of ``new`` (σ -> block names) at those times as well, as
@@ -90,10 +84,16 @@ class StandUp:
     def margin(self, x: np.ndarray, s: np.ndarray) -> np.ndarray:
         """Signed distance of each held row outside its bound [rows x len(s)] at the phase's times ``s`` (the
         lift's bounds at t = T, without node margins; -inf for the rows the phase does not hold)."""
-        prob = self.prob
+        return self._margin_of(self._values(x, s))
+
+    def _values(self, x: np.ndarray, s: np.ndarray) -> np.ndarray:
+        """The node constraint rows [rows x len(s)] of ``x`` at the phase's times ``s``."""
         s = np.asarray(s, dtype=float)
-        g = np.array(prob.node_function.map(len(s))(self.node_inputs(x, s))[0])
-        out = prob.margin_of(g, np.ones(len(s)))
+        return np.array(self.prob.node_function.map(len(s))(self.node_inputs(x, s))[0])
+
+    def _margin_of(self, g: np.ndarray) -> np.ndarray:
+        """:meth:`margin` of node values ``g`` [rows x samples] of the phase."""
+        out = self.prob.margin_of(g, np.ones(g.shape[1]))
         out[~self.held] = -np.inf
         return out
 
@@ -172,11 +172,9 @@ class StandUp:
         rows beyond their block's tolerance, as ``(name, value, lower, upper)`` at their worst sample."""
         prob = self.prob
         s = self.check_times()
-        at_end = np.ones(len(s))  # the lift's bounds at t = T hold throughout
-        g = np.array(prob.node_function.map(len(s))(self.node_inputs(x, s))[0])
-        lb, ub = prob.bounds_at(at_end, margins=False)
-        excess = np.maximum(prob.margin_of(g, at_end), 0.0)
-        excess[~self.held] = 0.0
+        g = self._values(x, s)
+        lb, ub = prob.bounds_at(np.ones(len(s)), margins=False)  # the lift's bounds at t = T hold throughout
+        excess = np.maximum(self._margin_of(g), 0.0)  # 0 for the rows the phase does not hold
         per_block: dict[str, float] = {}
         for i, block in enumerate(prob._row_block):
             if self.held[i]:
