@@ -77,6 +77,40 @@ def test_symmetric_motion_gives_mirror_feet_summing_to_2d(rng) -> None:
             assert both == pytest.approx(tau2[f2.v_index[name]], rel=1e-7, abs=1e-6), name
 
 
+def test_3d_trunk_is_as_strong_as_the_2d_spine_at_the_same_thorax_pelvis_angle(rng) -> None:
+    """The trunk strength data are measured against the thorax-to-pelvis flexion (the 2D spine joint). The 3D
+    model splits that angle into lumbar and thoracic flexion: both joints' limits equal the 2D spine's at the summed
+    angle and velocity, however the flexion is split; a paired 2D joint (hip) is twice one 3D side."""
+    f2, f3 = _flavours()
+    z2, z3 = ca.SX.sym("z2", f2.nz_variables), ca.SX.sym("z3", f3.nz_variables)
+    n2, n3 = f2.quantities(z2), f3.quantities(z3)
+    trunk = ("lumbar_flexion", "thoracic_flexion")
+    lim2 = ca.Function("l2", [z2], f2.params.bind([ca.vertcat(n2.tau_upper[d], n2.tau_lower[d])
+                                                   for d in ("spine_flexion", "hip_flexion")]))
+    lim3 = ca.Function("l3", [z3], f3.params.bind([ca.vertcat(n3.tau_upper[d], n3.tau_lower[d])
+                                                   for d in (*trunk, "hip_flexion_r")]))
+    i2 = {name: k for k, name in enumerate(f2.independent)}
+    i3 = {name: k for k, name in enumerate(f3.independent)}
+    for _ in range(4):
+        spine, hip = rng.uniform(-0.3, 1.0), rng.uniform(-0.2, 1.5)
+        spine_d, hip_d = rng.uniform(-2.0, 2.0, 2)
+        share = rng.uniform(0.0, 1.0)  # the lumbar joint's share of the flexion (and of its velocity)
+        q2, v2 = np.zeros(f2.n), np.zeros(f2.n)
+        q2[[i2["spine_flexion"], i2["hip_flexion"]]] = spine, hip
+        v2[[i2["spine_flexion"], i2["hip_flexion"]]] = spine_d, hip_d
+        q3, v3 = np.zeros(f3.n), np.zeros(f3.n)
+        rows = [i3["lumbar_flexion"], i3["thoracic_flexion"], i3["hip_flexion_r"]]
+        q3[rows] = share * spine, (1 - share) * spine, hip
+        v3[rows] = share * spine_d, (1 - share) * spine_d, hip_d
+        # T = 1 s: the s-derivatives are time derivatives
+        spine2, hip2 = (np.array(x).ravel() for x in lim2(np.concatenate([q2, v2, np.zeros(f2.n), [0.0, 1.0, 1.0]])))
+        lumbar3, thoracic3, hip3 = (np.array(x).ravel() for x in lim3(
+            np.concatenate([q3, v3, np.zeros(f3.n), np.zeros(6), [0.0, 0.0, 1.0, 1.0]])))
+        np.testing.assert_allclose(lumbar3, spine2, rtol=1e-12)
+        np.testing.assert_allclose(thoracic3, spine2, rtol=1e-12)
+        np.testing.assert_allclose(2.0 * hip3, hip2, rtol=1e-12)
+
+
 def test_cop_and_free_moment_of_a_pure_force() -> None:
     """A force at a floor point (0.1, 0.02) given about the sole point (0, 0.09): COP recovered, free moment 0."""
     p_sole = np.array([[0.0, 0.09, 0.0]])  # on the floor: the COP comes out on the floor

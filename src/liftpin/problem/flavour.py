@@ -109,6 +109,9 @@ class Flavour:
     constraint_names: tuple[str, ...]  # the node constraint modules this flavour has (see constraints/)
     refused_options: dict[str, str]  # task option -> why this flavour cannot honour it
     descriptions: dict[str, str] = {}  # models behind reported quantities, in words (written to result.json)
+    # joint -> the joints whose angles [rad] and velocities [rad/s] add up to the angle its strength data were
+    # measured at (see :meth:`strength_and_effort`); a joint not named here is measured at its own angle
+    strength_angle_of: dict[str, tuple[str, ...]] = {}
 
     def __init__(self, task: LiftTask, subject: Subject, loaded: LoadedModel, shared: bool = True) -> None:
         self.task, self.subject, self.loaded = task, subject, loaded
@@ -182,11 +185,15 @@ class Flavour:
     def strength_and_effort(self, q: ca.SX, v: ca.SX, tau: ca.SX) -> tuple[dict, dict, ca.SX]:
         """Upper and lower strength limits by joint, and the effort integrand of the task's ``effort`` kind:
         ``range`` Σ(τ/(τᵁ - τᴸ))² (Eq. 9) or ``strength`` Σ(τ/S)², S the strength in the direction of τ
-        (Ayoub 1998, Eq. 1, with a smooth choice of direction over ±1 N·m)."""
+        (Ayoub 1998, Eq. 1, with a smooth choice of direction over ±1 N·m).
+
+        Each joint's strength is evaluated at the angle and velocity of :attr:`strength_angle_of` (its own by
+        default): the sum over the joints that together make the angle its data were measured at."""
         upper, lower, effort = {}, {}, ca.SX(0)
         for dof, js in self.strength.items():
             k = self.v_index[dof]
-            up, lo = js.limits(q[k], v[k])
+            first, *more = (self.v_index[d] for d in self.strength_angle_of.get(dof, (dof,)))
+            up, lo = js.limits(sum((q[i] for i in more), q[first]), sum((v[i] for i in more), v[first]))
             upper[dof], lower[dof] = up, lo
             if self.task.objective.effort == "range":
                 effort += (tau[k] / (up - lo)) ** 2

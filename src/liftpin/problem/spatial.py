@@ -48,6 +48,13 @@ class Spatial(Flavour):
                                "(a different stance is not modelled yet)",
     }
 
+    # The trunk strength data (Pan et al. 2025, seated with the pelvis fixed; Millard's lumbar shape, whose lumbar
+    # joint joins pelvis and thorax) are measured against the flexion of the thorax relative to the pelvis: the 2D
+    # spine joint, which this model splits into a lumbar and a thoracic joint. Both joints' sagittal strength is
+    # therefore evaluated at their summed flexion angle and velocity, as the 2D spine's at the same posture.
+    strength_angle_of = {"lumbar_flexion": ("lumbar_flexion", "thoracic_flexion"),
+                         "thoracic_flexion": ("lumbar_flexion", "thoracic_flexion")}
+
     descriptions = {"back_muscle_model": (
         "single equivalent erector spinae muscle parallel to the trunk axis with a 0.05 m moment arm; compression = "
         "muscle force + joint reaction along the trunk axis at the lumbar joint (L5/S1); static = same posture and "
