@@ -110,7 +110,7 @@ class Solution:
     strength_dofs: list[str] = field(default_factory=list)
     contacts: list[str] = field(default_factory=list)  # "feet" or "r", "l"
     hands: list[str] = field(default_factory=list)  # "hands" or "r", "l"
-    check_grid: dict[str, object] = field(default_factory=dict)  # the between-node check, see solve.check_grid
+    check_grid: dict[str, object] = field(default_factory=dict)  # the between-node check, see LiftProblem.check
     failure: str | None = None  # why the run sequence stopped early, if it did
     sizes: dict[str, int] = field(default_factory=dict)  # variables, constraints, nodes of the final problem
     descriptions: dict[str, str] = field(default_factory=dict)  # models behind reported quantities, in words

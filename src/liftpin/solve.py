@@ -671,8 +671,8 @@ def _solution(prob: LiftProblem, built, runs: list[SolverRun], norm: dict, failu
     final = runs[-1]
     g = np.array(built.functions["g"](final.x, [1.0, 0.0])).ravel()
     viol = violations(g, built.lbg, built.ubg, names)
-    check = check_grid(prob, final.x)
-    between = check.pop("violated")
+    check = prob.check(final.x)
+    between = [Violation(*v) for v in check.pop("beyond_tolerance")]
     if task.solver.refine:  # held to the check tolerances; otherwise only reported
         viol = sorted(viol + between, key=lambda v: -v.amount)
     check["beyond_tolerance"] = [v.name for v in between]
@@ -722,9 +722,9 @@ def solution_from_vector(task: LiftTask, subject: Subject, x: np.ndarray) -> Sol
     lbg, ubg = prob.node_lbg, prob.node_ubg
     labels = [f"{lab}:{nm}" for lab in prob.node_labels for nm in prob.node_names]
     viol = violations(g.ravel(order="F"), lbg.ravel(order="F"), ubg.ravel(order="F"), labels, 1e-4)
-    check = check_grid(prob, x)
-    between = check.pop("violated") if task.solver.refine else []
-    check.pop("violated", None)
+    check = prob.check(x)
+    between = [Violation(*v) for v in check.pop("beyond_tolerance")] if task.solver.refine else []
+    check.pop("beyond_tolerance", None)
     stand_up = None
     if prob.stand_up is not None:  # its nodes, and its own check grid
         up = prob.stand_up
@@ -765,23 +765,3 @@ def active_rows(prob: LiftProblem, built, g: np.ndarray, final: SolverRun) -> li
         out.append({"name": name, "block": block, "entry": entry.rstrip("]") or None, "time_s": time_s})
     return out
 
-
-def check_grid(prob: LiftProblem, x: np.ndarray) -> dict[str, object]:
-    """Every node constraint of ``x`` on the between-node check grid: its size, the largest excess per block
-    (0 = holds everywhere on the grid), each block's tolerance, and the rows beyond their tolerance, named
-    ``t=<time>s:<row>`` (at most the worst sample of each row)."""
-    s = prob.check_times()
-    g = prob.node_values(x, s)
-    lbg, ubg = prob.bounds_at(s, margins=False)
-    excess = np.maximum(prob.margin_of(g, s), 0.0)
-    per_block: dict[str, float] = {}
-    for i, block in enumerate(prob._row_block):
-        per_block[block] = max(per_block.get(block, 0.0), float(excess[i].max()))
-    duration = float(x[prob.layout.t_index])
-    viol = []
-    for i in np.flatnonzero(excess.max(axis=1) > prob.row_check_tol):
-        k = int(np.argmax(excess[i]))
-        viol.append(Violation(f"t={s[k] * duration:.4f}s:{prob.node_names[i]}", float(g[i, k]), float(lbg[i, k]),
-                              float(ubg[i, k])))
-    return {"points": len(s), "tolerances": dict(prob.check_tolerances),
-            "max_excess": float(excess.max(initial=0.0)), "max_excess_by_constraint": per_block, "violated": viol}

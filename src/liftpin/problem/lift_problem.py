@@ -40,7 +40,7 @@ from liftpin.problem.blocks import Block, disable, stack
 from liftpin.problem.constraints import NODE_CONSTRAINTS
 from liftpin.problem.flavour import Flavour
 from liftpin.problem.nlp import BuiltNLP, GlobalTerms, NodeGroup, NodeTerms, build_named
-from liftpin.problem.refinement import Refinements, merged_grid, node_grid, refinement_times
+from liftpin.problem.refinement import Refinements, grid_excess, merged_grid, node_grid, refinement_times
 from liftpin.problem.sagittal import Sagittal
 from liftpin.problem.spatial import Spatial
 from liftpin.problem.splines import SplineBasis, basis, node_entries
@@ -341,6 +341,23 @@ class LiftProblem:
         with np.errstate(invalid="ignore"):
             out = np.maximum(lbg - g, g - ubg)
         return np.where(np.isnan(g), np.inf, out)
+
+    def check(self, x: np.ndarray) -> dict[str, object]:
+        """Every node constraint of ``x`` on the lift's between-node check grid (:meth:`check_times`): its size,
+        the largest excess per block (0 = holds everywhere on the grid), each block's tolerance, and the rows
+        beyond their tolerance as ``(name, value, lower, upper)`` at their worst sample, named
+        ``t=<time>s:<row>`` (the standing-up phase's counterpart is :meth:`StandUp.check`)."""
+        s = self.check_times()
+        g = self.node_values(x, s)
+        lbg, ubg = self.bounds_at(s, margins=False)
+        excess = np.maximum(self.margin_of(g, s), 0.0)
+        per_block, rows = grid_excess(excess, self._row_block, self.row_check_tol)
+        duration = float(x[self.layout.t_index])
+        beyond = [(f"t={s[k] * duration:.4f}s:{self.node_names[i]}", float(g[i, k]), float(lbg[i, k]),
+                   float(ubg[i, k])) for i, k in rows]
+        return {"points": len(s), "tolerances": dict(self.check_tolerances),
+                "max_excess": float(excess.max(initial=0.0)), "max_excess_by_constraint": per_block,
+                "beyond_tolerance": beyond}
 
     def refinement_times(self, x: np.ndarray) -> dict[float, set[str]]:
         """Constraint-only nodes to add to the lift, as normalised time -> the blocks to hold there: on the check

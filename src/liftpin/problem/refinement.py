@@ -60,6 +60,20 @@ def node_grid(objective_s: np.ndarray, extra: Mapping[float, frozenset[str]], ev
     return NodeGrid(s, weights, labels, node_blocks)
 
 
+def grid_excess(excess: np.ndarray, row_block: Sequence[str], row_tol: np.ndarray,
+                counted: np.ndarray | None = None) -> tuple[dict[str, float], list[tuple[int, int]]]:
+    """A phase's between-node check in numbers, from ``excess`` [rows x samples] (how far each row is outside its
+    bounds on the check grid, 0 inside): the largest excess of each block over the rows ``counted`` (a boolean
+    mask; every row by default), and the rows beyond their tolerance ``row_tol``, each as (row, the sample of its
+    largest excess). :meth:`LiftProblem.check` (the lift) and :meth:`StandUp.check` share it."""
+    per_block: dict[str, float] = {}
+    for i, block in enumerate(row_block):
+        if counted is None or counted[i]:
+            per_block[block] = max(per_block.get(block, 0.0), float(excess[i].max()))
+    beyond = [(int(i), int(np.argmax(excess[i]))) for i in np.flatnonzero(excess.max(axis=1) > row_tol)]
+    return per_block, beyond
+
+
 def merge_time(times: dict[float, set[str]], t: float, blocks: Iterable[str]) -> None:
     """Add ``blocks`` to the entry of ``times`` within 1e-9 of ``t`` (a new entry at ``t`` if none)."""
     near = [o for o in times if abs(o - t) <= 1e-9]

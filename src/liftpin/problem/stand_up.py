@@ -31,7 +31,7 @@ import numpy as np
 from scipy import sparse
 
 from liftpin.problem.blocks import Block
-from liftpin.problem.refinement import merged_grid, node_grid, refinement_times
+from liftpin.problem.refinement import grid_excess, merged_grid, node_grid, refinement_times
 from liftpin.problem.splines import basis
 
 if TYPE_CHECKING:
@@ -175,16 +175,10 @@ class StandUp:
         g = self._values(x, s)
         lb, ub = prob.bounds_at(np.ones(len(s)), margins=False)  # the lift's bounds at t = T hold throughout
         excess = np.maximum(self._margin_of(g), 0.0)  # 0 for the rows the phase does not hold
-        per_block: dict[str, float] = {}
-        for i, block in enumerate(prob._row_block):
-            if self.held[i]:
-                per_block[block] = max(per_block.get(block, 0.0), float(excess[i].max()))
+        per_block, rows = grid_excess(excess, prob._row_block, self.row_check_tol, self.held)
         t_up, t_lift = float(x[prob.layout.tr_index]), float(x[prob.layout.t_index])
-        beyond = []
-        for i in np.flatnonzero(excess.max(axis=1) > self.row_check_tol):
-            k = int(np.argmax(excess[i]))
-            beyond.append((f"t={t_lift + s[k] * t_up:.4f}s:stand_up:{prob.node_names[i]}", float(g[i, k]),
-                           float(lb[i, k]), float(ub[i, k])))
+        beyond = [(f"t={t_lift + s[k] * t_up:.4f}s:stand_up:{prob.node_names[i]}", float(g[i, k]), float(lb[i, k]),
+                   float(ub[i, k])) for i, k in rows]
         return {"points": len(s), "max_excess_by_constraint": per_block, "beyond_tolerance": beyond}
 
     def sample(self, x: np.ndarray, s: np.ndarray) -> dict[str, np.ndarray]:
