@@ -111,6 +111,43 @@ def test_3d_trunk_is_as_strong_as_the_2d_spine_at_the_same_thorax_pelvis_angle(r
         np.testing.assert_allclose(2.0 * hip3, hip2, rtol=1e-12)
 
 
+def test_hands_hold_the_box_in_balance_with_the_smallest_equal_couples(rng) -> None:
+    """Each hand's force acts at its grip; with the couples the box adds, the hands hold the box in force and moment
+    balance about its centre (the same total wrench as the whole load at the centre), the two couples are equal (the
+    smallest that balance it), and in a symmetric static hold with equal loads they vanish up to the box centre's
+    height above the grips (the hands do not carry the box cantilevered). In 2D the couple moves the force to the
+    box centre."""
+    f2, f3 = _flavours()
+    z3 = ca.SX.sym("z3", f3.nz_variables)
+    n3 = f3.quantities(z3)
+    out = ca.Function("hands", [z3], f3.params.bind([n3.box["centre"], n3.grips["r"], n3.grips["l"],
+                                                     n3.hand_forces["r"], n3.hand_forces["l"],
+                                                     n3.hand_moments["r"], n3.hand_moments["l"]]))
+    for symmetric in (False, True):
+        q, v, a = (rng.uniform(-0.4, 0.4, f3.n) for _ in range(3))
+        loads = rng.uniform(50.0, 120.0, 2)
+        if symmetric:
+            q[:] = 0.0
+            v[:] = a[:] = 0.0
+            loads[1] = loads[0]
+        c, g_r, g_l, f_r, f_l, m_r, m_l = (np.array(x).ravel() for x in out(
+            np.concatenate([q, v, a, np.zeros(6), loads, [1.0, 1.0]])))
+        # the box's moment balance about its centre: the hands' forces at the grips and their couples
+        np.testing.assert_allclose(np.cross(g_r - c, f_r) + np.cross(g_l - c, f_l) + m_r + m_l, 0.0, atol=1e-9)
+        np.testing.assert_allclose(m_r, m_l, rtol=1e-12, atol=1e-12)
+        assert np.linalg.norm(f_r + f_l) > 50.0
+        if symmetric:  # vertical loads, the centre right above the grips' mid-point: no couple
+            np.testing.assert_allclose(0.5 * (g_r + g_l)[:2], c[:2], atol=1e-9)
+            np.testing.assert_allclose(m_r, 0.0, atol=1e-9)
+    z2 = ca.SX.sym("z2", f2.nz_variables)
+    n2 = f2.quantities(z2)
+    out2 = ca.Function("hand", [z2], f2.params.bind([n2.box["centre"], n2.grips[""], n2.hand_forces[""],
+                                                     n2.hand_moments[""]]))
+    z2v = np.concatenate([rng.uniform(-0.4, 0.4, 3 * f2.n), [150.0, 1.0, 1.0]])
+    c, g, f, m = (np.array(x).ravel() for x in out2(z2v))
+    np.testing.assert_allclose(m, np.cross(c - g, f), rtol=1e-12, atol=1e-12)
+
+
 def test_cop_and_free_moment_of_a_pure_force() -> None:
     """A force at a floor point (0.1, 0.02) given about the sole point (0, 0.09): COP recovered, free moment 0."""
     p_sole = np.array([[0.0, 0.09, 0.0]])  # on the floor: the COP comes out on the floor

@@ -386,10 +386,12 @@ def _elbow_load_moments(folder: Path, out: Path, target: str, times: np.ndarray)
             centre_lp = vec(data.oMi[jid].translation)
             force = np.array([np.interp(t, g_time, grf[:, g_labels.index(f"box_force_{side}_v{a}")]) for a in "xyz"])
             point = np.array([np.interp(t, g_time, grf[:, g_labels.index(f"box_force_{side}_p{a}")]) for a in "xyz"])
+            couple = np.array([np.interp(t, g_time, grf[:, g_labels.index(f"box_torque_{side}_{a}")])
+                               for a in "xyz"])
             centre_t = np.array(axes[f"{osim_names}_{side}"]["origin"][k])
             axis_t = np.array(axes[f"{osim_names}_{side}"]["axis"][k])
-            rows["liftpin"].append(-axis_lp @ np.cross(point - centre_lp, force))
-            rows["target"].append(-axis_t @ np.cross(point - centre_t, force))
+            rows["liftpin"].append(-axis_lp @ (np.cross(point - centre_lp, force) + couple))
+            rows["target"].append(-axis_t @ (np.cross(point - centre_t, force) + couple))
             rows["angle_deg"].append(np.degrees(np.arccos(np.clip(axis_lp @ axis_t, -1.0, 1.0))))
             rows["id_liftpin"].append(np.interp(t, lp_time, lp[:, lp_labels.index(f"elbow_flexion_{side}_moment")]))
             rows["id_target"].append(np.interp(t, np.array(id_res["time"]),
@@ -403,17 +405,17 @@ def _elbow_load_moments(folder: Path, out: Path, target: str, times: np.ndarray)
 @needs_opensim
 @pytest.mark.parametrize("target", ["rajagopal2016", "pose2sim"])
 def test_3d_elbow_torque_difference_is_the_targets_elbow_axis(target: str, pred3d, shared_dir, tmp_path) -> None:
-    """Why OpenSim's 3D elbow torque on the target differs from liftpin's (README "Check of each mapping"): not a
-    sign, an offset or the load's application point (both models carry each hand's share of the box at the box
-    centre, a point in ground), but the elbow itself. The targets' elbow axis is the anatomical, oblique one
-    (Rajagopal2016's elbow PinJoint frame is turned 0.228 rad, 13°, about the humerus axis), 5-30° from liftpin's
-    (perpendicular to the upper arm in its frontal plane), and the target's elbow centre is placed by its own torso
-    and upper arm. The box load's moment about each model's elbow, on each model's axis, reproduces liftpin's and
-    Pose2Sim's inverse-dynamics elbow torques within ELBOW_LOAD_TOLERANCE_NM (the rest: the forearm and hand's
-    weight and inertia), and on Pose2Sim the difference between the two ID torques is the difference between the
-    two load moments within ELBOW_DIFF_TOLERANCE_NM. On Rajagopal2016 (pronation not mapped) the same holds after
-    the first quarter of the small lift; at its start Rajagopal2016's ID elbow torque is up to 9 N·m below the load
-    moment, not explained yet (README): only the axis angle is checked there."""
+    """Why OpenSim's 3D elbow torque on the target differs from liftpin's (README "Check of each mapping"): not a sign,
+    an offset or the load's application point (both models carry each hand's share of the box at the same point in
+    ground, liftpin's grip, with the same couple), but the elbow itself. The targets' elbow axis is the anatomical,
+    oblique one (Rajagopal2016's elbow PinJoint frame is turned 0.228 rad, 13°, about the humerus axis), 5-30° from
+    liftpin's (perpendicular to the upper arm in its frontal plane), and the target's elbow centre is placed by its
+    own torso and upper arm. The box load's moment about each model's elbow, on each model's axis, reproduces
+    liftpin's and Pose2Sim's inverse-dynamics elbow torques within ELBOW_LOAD_TOLERANCE_NM (the rest: the forearm
+    and hand's weight and inertia), and on Pose2Sim the difference between the two ID torques is the difference
+    between the two load moments within ELBOW_DIFF_TOLERANCE_NM. On Rajagopal2016 (pronation not mapped) the same
+    holds after the first quarter of the small lift; at its start Rajagopal2016's ID elbow torque is up to 9 N·m
+    below the load moment, not explained yet (README): only the axis angle is checked there."""
     _mapped_id(pred3d, target, _model_path(shared_dir, target), tmp_path)
     from liftpin.folder import read_prediction
 

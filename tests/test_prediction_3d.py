@@ -42,8 +42,9 @@ def test_3d_min_effort_converges_and_is_static_at_both_ends(lift3d) -> None:
 
 def test_3d_kinetics_agree_with_numeric_pinocchio_between_nodes(lift3d) -> None:
     """On all 101 output samples (not only the 12 nodes): numeric RNEA with the exported foot wrenches at their
-    centres of pressure plus free moments, and the hand loads at the box centre, gives zero on the six global
-    DOFs and liftpin's joint torques."""
+    centres of pressure plus free moments, and each hand's load at its grip plus an equal share of the couple that
+    balances the box about its centre (``Flavour.hand_moments``, re-derived here from the csv's grip and box
+    positions), gives zero on the six global DOFs and liftpin's joint torques."""
     task, sol, table = lift3d
     model = load_model("full40").model
     data = model.createData()
@@ -61,9 +62,12 @@ def test_3d_kinetics_agree_with_numeric_pinocchio_between_nodes(lift3d) -> None:
         centre = np.array([table["box_x_m"][k], table["box_y_m"][k], table["box_z_m"][k]])
         fext = [pin.Force.Zero() for _ in range(model.njoints)]
         forces = []
+        grips = {s: np.array([table[f"grip_{s}_{ax}_m"][k] for ax in "xyz"]) for s in "rl"}
+        f_hands = {s: sol.loads_N[s] / GRAVITY_M_S2 * (np.array([0, 0, -GRAVITY_M_S2]) - 0.5 * (acc[0] + acc[1]))
+                   for s in "rl"}
+        couple = 0.5 * sum(np.cross(centre - grips[s], f_hands[s]) for s in "rl")
         for s in "rl":
-            f_hand = sol.loads_N[s] / GRAVITY_M_S2 * (np.array([0, 0, -GRAVITY_M_S2]) - 0.5 * (acc[0] + acc[1]))
-            forces.append((centre, f_hand, np.zeros(3), model.getFrameId(f"grip_{s}")))
+            forces.append((grips[s], f_hands[s], couple, model.getFrameId(f"grip_{s}")))
             cop = np.array([table[f"cop_{s}_{ax}_m"][k] for ax in "xyz"])
             f = np.array([table[f"grf_{s}_{ax}_N"][k] for ax in "xyz"])
             free = np.array([0.0, 0.0, table[f"free_moment_{s}_Nm"][k]])

@@ -12,10 +12,11 @@ Named quantities (``sample(s)``, ``trajectories``, ``node_trajectories``; arrays
 ``tau_lower`` [strength_dofs] (N·m), ``box_centre`` [3] (m), ``box_acceleration`` [3] (m/s²), ``effort``,
 ``body_points`` [3 x points], ``trunk_inclination`` (rad); per contact ``c`` (``feet`` in 2D, ``r``/``l`` in 3D):
 ``wrench_<c>`` [6] (force [N] and moment [N·m] about ``p_sole_<c>`` [3], world axes, on the foot); per hand ``h``
-(``hands`` in 2D, ``r``/``l`` in 3D): ``grip_<h>`` [3], ``hand_force_<h>`` [3] (the box on the hand, applied at the
-box centre); ``box_velocity`` [3] (m/s); ``l5s1_moment`` (flexion +), ``l5s1_compression``,
-``l5s1_joint_compression``, ``l5s1_shear``, ``l5s1_static_compression`` (3D also ``l5s1_lateral_shear``); 2D
-``p_midhip``; 3D ``floating_base_residual`` [6].
+(``hands`` in 2D, ``r``/``l`` in 3D): ``grip_<h>`` [3], ``hand_force_<h>`` [3] (the box on the hand, applied at
+``grip_<h>``), ``hand_moment_<h>`` [3] (the couple the box adds to that hand, N·m, world axes: an equal share of
+the box's moment balance, see ``Flavour.hand_moments``); ``box_velocity`` [3] (m/s); ``l5s1_moment`` (flexion
++), ``l5s1_compression``, ``l5s1_joint_compression``, ``l5s1_shear``, ``l5s1_static_compression`` (3D also
+``l5s1_lateral_shear``); 2D ``p_midhip``; 3D ``floating_base_residual`` [6].
 World frame: x forward, y left, z up, origin on the floor under the ankle joint centres.
 """
 

@@ -7,12 +7,13 @@ Files (``<name>`` is the study name):
 - ``<name>_coordinates.mot``: time [s] and every model coordinate, rotations in degrees (``inDegrees=yes``),
   translations in m, named as in ``<name>.osim``.
 - ``<name>_grf.mot``: ``ground_force_v{x,y,z}`` [N], ``ground_force_p{x,y,z}`` [m] (centre of pressure on the
-  floor), ``ground_torque_{x,y,z}`` [N·m] (free moment; zero in 2D), then ``box_force_v{x,y,z}`` and
-  ``box_force_p{x,y,z}`` (the box load on the hands, applied at the box centre). 3D: the same per foot
-  (``ground_force_r_v*``, ``ground_force_r_p*``, ``ground_torque_r_*``, then ``_l_``) and per hand
-  (``box_force_r_v*``, ``box_force_r_p*``, then ``_l_``); the foot wrenches are the solution's own at every
-  sample (what the between-node check tested), not an interpolation. OpenSim ground frame: Y up,
-  X forward, Z right; forces act *on* the body (the floor pushes up, the box pulls down).
+  floor), ``ground_torque_{x,y,z}`` [N·m] (free moment; zero in 2D), then ``box_force_v{x,y,z}``,
+  ``box_force_p{x,y,z}`` and ``box_torque_{x,y,z}`` (the box load on the hands: its force at the grip point,
+  and the couple that goes with it, ``Flavour.hand_moments``; in 2D the force moved to the box centre). 3D: the
+  same per foot (``ground_force_r_v*``, ``ground_force_r_p*``, ``ground_torque_r_*``, then ``_l_``) and per hand
+  (``box_force_r_v*``, ``box_force_r_p*``, ``box_torque_r_*``, then ``_l_``); the foot wrenches are the
+  solution's own at every sample (what the between-node check tested), not an interpolation. OpenSim ground
+  frame: Y up, X forward, Z right; forces act *on* the body (the floor pushes up, the box pulls down).
 - ``<name>_external_loads.xml``: the two ExternalForces (foot, hands), data file by relative path.
 - ``<name>.osim``: bodies, joints, coordinate names and ranges of the skeleton (see :mod:`.osim_model`), with a
   CoordinateActuator per coordinate.
@@ -108,13 +109,14 @@ def export(sol: Solution, task: LiftTask, subject: Subject, out: Path, rate_hz: 
         loads.append(Load(f"ground_reaction{'_' + c if spatial else ''}",
                           body_of_frame(model, skeleton, f"heel{'_' + c if spatial else ''}"),
                           f"ground_force_{pre}v", f"ground_force_{pre}p", f"ground_torque_{pre}"))
-    for h in sol.hands:  # each hand's share of the box load, at the box centre
+    for h in sol.hands:  # each hand's share of the box load: its force at the grip, and its couple
         pre = f"{h}_" if spatial else ""
         columns[f"box_force_{pre}v"] = vec(tr[f"hand_force_{h}"])
-        columns[f"box_force_{pre}p"] = vec(tr["box_centre"])
+        columns[f"box_force_{pre}p"] = vec(tr[f"grip_{h}"])
+        columns[f"box_torque_{pre}"] = vec(tr[f"hand_moment_{h}"])
         loads.append(Load(f"box_on_hand{'_' + h if spatial else 's'}",
                           body_of_frame(model, skeleton, f"grip{'_' + h if spatial else ''}"),
-                          f"box_force_{pre}v", f"box_force_{pre}p"))
+                          f"box_force_{pre}v", f"box_force_{pre}p", f"box_torque_{pre}"))
     labels, data = [], []
     for prefix, values in columns.items():
         for k, axis in enumerate("xyz"):
@@ -223,7 +225,8 @@ def _map_target(target: str, target_model: Path | None, task: LiftTask, subject:
         loads = dict(columns)
     else:
         loads = {"grf": columns["ground_force_v"], "cop": columns["ground_force_p"],
-                 "box_force": columns["box_force_v"], "box_point": columns["box_force_p"]}
+                 "box_force": columns["box_force_v"], "box_point": columns["box_force_p"],
+                 "box_torque": columns["box_torque_"]}
     mapped = map_to_target(target, scaled, task.study.model, coords, tr["time"], q, _midhip(model, tr), loads, out,
                            name, info_scaled, dependent)
     mp = mapped["paths"]

@@ -254,10 +254,11 @@ def map_to_target(target_name: str, target_model: Path, model_name: str, coordin
 
     ``q`` [rows x coords] in liftpin units (rad, m); ``p_midhip`` [rows x 3] the midpoint of liftpin's hip joint
     centres in OpenSim axes [m]; ``loads`` (OpenSim axes, on the body): 2D ``grf``, ``cop`` (both feet together),
-    ``box_force``, ``box_point``; 3D ``ground_force_<s>_v``, ``ground_force_<s>_p``, ``ground_torque_<s>_``,
-    ``box_force_<s>_v``, ``box_force_<s>_p`` for ``s`` in r, l. ``info``: the target's coordinates, ranges,
-    couplers and actuators (``opensim_tools`` ``model_info``); ``dependent``: values [rad] of the dependent
-    coordinates computed by the model's couplers from the mapped ones (``opensim_tools`` ``couplers``).
+    ``box_force``, ``box_point``, ``box_torque``; 3D ``ground_force_<s>_v``, ``ground_force_<s>_p``,
+    ``ground_torque_<s>_``, ``box_force_<s>_v``, ``box_force_<s>_p``, ``box_torque_<s>_`` for ``s`` in r,
+    l. ``info``: the target's coordinates, ranges, couplers and actuators (``opensim_tools`` ``model_info``);
+    ``dependent``: values [rad] of the dependent coordinates computed by the model's couplers from the mapped ones
+    (``opensim_tools`` ``couplers``).
     """
     target = load_target(target_name)
     values, divisors = map_coordinates(target, model_name, coordinate_names, q, info)
@@ -334,15 +335,19 @@ def _loads(target: Target, root: ET.Element, loads: dict[str, np.ndarray], box_w
         if len(hands) == 1:
             add("box_force_v", loads["box_force"])
             add("box_force_p", loads["box_point"])
-            ext.append(Load("box_on_hands", next(iter(hands.values())), "box_force_v", "box_force_p"))
-        else:
+            add("box_torque_", loads["box_torque"])
+            ext.append(Load("box_on_hands", next(iter(hands.values())), "box_force_v", "box_force_p",
+                            "box_torque_"))
+        else:  # half of the force and of its couple on each hand
             shoulders = np.abs(_joint_offsets(root, "torso", target.shoulder_child_bodies)[:, 2])
             for k, (side, hand) in enumerate(hands.items()):
                 point = loads["box_point"].copy()
                 point[:, 2] = (1 if k == 0 else -1) * shoulders[k]  # in the plane of that arm
                 add(f"box_force_{side}_v", 0.5 * loads["box_force"])
                 add(f"box_force_{side}_p", point)
-                ext.append(Load(f"box_on_hand_{side}", hand, f"box_force_{side}_v", f"box_force_{side}_p"))
+                add(f"box_torque_{side}_", 0.5 * loads["box_torque"])
+                ext.append(Load(f"box_on_hand_{side}", hand, f"box_force_{side}_v", f"box_force_{side}_p",
+                                f"box_torque_{side}_"))
     else:  # 3D: each foot's and each hand's own load
         for side, foot in target.feet.items():
             add(f"ground_force_{side}_v", loads[f"ground_force_{side}_v"])
@@ -353,7 +358,9 @@ def _loads(target: Target, root: ET.Element, loads: dict[str, np.ndarray], box_w
         for side, hand in hands.items():
             add(f"box_force_{side}_v", loads[f"box_force_{side}_v"])
             add(f"box_force_{side}_p", loads[f"box_force_{side}_p"])
-            ext.append(Load(f"box_on_hand_{side}", hand, f"box_force_{side}_v", f"box_force_{side}_p"))
+            add(f"box_torque_{side}_", loads[f"box_torque_{side}_"])
+            ext.append(Load(f"box_on_hand_{side}", hand, f"box_force_{side}_v", f"box_force_{side}_p",
+                            f"box_torque_{side}_"))
     return labels, columns, ext
 
 

@@ -82,7 +82,8 @@ class NodeQuantities:
     effort: ca.SX  # effort integrand (Eq. 9's Σ(τ/(τᵁ-τᴸ))² or Ayoub's Σ(τ/S)²)
     grips: dict[str, ca.SX]  # grip point [3] by hand label ("" in 2D; "r", "l" in 3D)
     box: dict[str, ca.SX]  # box extent: x_back, x_front, z_bottom, z_top; centre [3]; a_centre [3]
-    hand_forces: dict[str, ca.SX]  # force [3] of the box on each hand, applied at the box centre [N]
+    hand_forces: dict[str, ca.SX]  # force [3] of the box on each hand, applied at its grip point [N]
+    hand_moments: dict[str, ca.SX]  # couple [3] of the box on each hand, world axes [N·m] (see hand_wrenches)
     contacts: list[Contact]
     body_points: list[tuple[str, ca.SX, float]]  # (name, position [3], clearance radius [m])
     trunk_inclination: ca.SX  # thorax long axis from the vertical, forward + [rad]
@@ -280,6 +281,20 @@ class Flavour:
     def hand_force(self, load: ca.SX, a_centre: ca.SX) -> ca.SX:
         """Force [N] of a hand's share ``load`` [N] of the box on that hand: ``(load/g)(g - a_centre)``."""
         return load / GRAVITY_M_S2 * (ca.DM([0.0, 0.0, -GRAVITY_M_S2]) - a_centre)
+
+    @staticmethod
+    def hand_moments(centre: ca.SX, grips: dict[str, ca.SX], forces: dict[str, ca.SX]) -> dict[str, ca.SX]:
+        """The couple [N·m, world axes] the box adds to each hand besides its force at the grip.
+
+        Each hand's force ``f_h`` [N] acts at its grip ``g_h`` [m]. The box (level, not rotating) is in moment
+        balance about its centre ``c`` when the hands together add ``Σ_h (c - g_h) × f_h``; each hand adds an
+        equal share of it, the smallest couples that hold the box. With one hand (2D) that is the moment of its
+        force moved to the box centre; with two hands carrying equal loads on a centre level with the grips it is
+        zero: the hands of a box held by its side faces do not carry each half of it cantilevered."""
+        terms = [ca.cross(centre - grips[h], forces[h]) for h in grips]
+        total = sum(terms[1:], terms[0])
+        share = total if len(terms) == 1 else total / len(terms)
+        return {h: share for h in grips}
 
     def check_options(self) -> None:
         """Refuse, by name, every task option this flavour cannot honour (see ``refused_options``)."""

@@ -602,6 +602,7 @@ class LiftProblem:
             for h in fl.hand_labels:
                 outs[f"grip_{h or 'hands'}"] = nq.grips[h]
                 outs[f"hand_force_{h or 'hands'}"] = nq.hand_forces[h]
+                outs[f"hand_moment_{h or 'hands'}"] = nq.hand_moments[h]
             for key, value in nq.extra.items():
                 if not key.startswith("R_"):
                     outs[key] = value

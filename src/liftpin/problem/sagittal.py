@@ -93,7 +93,8 @@ class Sagittal(Flavour):
         a_grip, _ = frame_classical_acceleration(tree, fp, grip)
         centre = p_grip + ca.DM([0.0, 0.0, centre_above_grip(self.task.box)])
         force = self.hand_force(loads[0], a_grip)
-        box_wrench = ca.vertcat(force, ca.cross(centre - p_grip, force))  # about the grip point
+        couple = self.hand_moments(centre, {"": p_grip}, {"": force})[""]  # the force moved to the box centre
+        box_wrench = ca.vertcat(force, couple)  # about the grip point
         dyn2 = floating_2d(self.dyn, q, v, a, box_wrench) if self.floating else fixed_2d(self.dyn, q, v, a,
                                                                                           box_wrench)
         upper, lower, effort = self.strength_and_effort(q, v, dyn2.tau)
@@ -106,7 +107,8 @@ class Sagittal(Flavour):
         nq = NodeQuantities(
             z=z, q=q, v=v, a=a, channels=channels, loads=loads, duration=duration, c_effort=c_eff, tau=dyn2.tau,
             tau_upper=upper, tau_lower=lower, effort=effort, grips={"": p_grip},
-            box=self.box_of(centre, a_grip), hand_forces={"": force}, contacts=[contact], body_points=points,
+            box=self.box_of(centre, a_grip), hand_forces={"": force},
+            hand_moments={"": couple}, contacts=[contact], body_points=points,
             trunk_inclination=self.trunk_inclination(fp),
         )
         nq.body_capsules = self.leg_capsules(fp, "", "thigh") + self.trunk_capsules(fp, hip)

@@ -109,7 +109,8 @@ class Spatial(Flavour):
         centre = 0.5 * (grips["r"] + grips["l"]) + ca.DM([0, 0, centre_above_grip(self.task.box)])
         a_centre = 0.5 * (acc["r"] + acc["l"])
         forces = {side: self.hand_force(loads[k], a_centre) for k, side in enumerate(SIDES)}
-        hand_wrenches = [ca.vertcat(forces[s], ca.cross(centre - grips[s], forces[s])) for s in SIDES]
+        couples = self.hand_moments(centre, grips, forces)  # each hand's force at its grip, plus its couple
+        hand_wrenches = [ca.vertcat(forces[s], couples[s]) for s in SIDES]
         p_sole = {s: self.position(fp, f"sole_{s}") for s in SIDES}
         mid = 0.5 * (p_sole["r"] + p_sole["l"])
         w_sym = ca.SX.sym("w_feet", 12)  # each foot's wrench about its sole point (world axes)
@@ -148,7 +149,8 @@ class Spatial(Flavour):
         nq = NodeQuantities(
             z=z, q=q, v=v, a=a, channels=split, loads=loads, duration=duration, c_effort=c_eff, tau=tau,
             tau_upper=upper, tau_lower=lower, effort=effort, grips=grips, box=self.box_of(centre, a_centre),
-            hand_forces=forces, contacts=contacts, body_points=points, trunk_inclination=self.trunk_inclination(fp),
+            hand_forces=forces, hand_moments=couples, contacts=contacts, body_points=points,
+            trunk_inclination=self.trunk_inclination(fp),
         )
         mid_hip = 0.5 * (self.position(fp, "hip_flexion_r") + self.position(fp, "hip_flexion_l"))
         nq.body_capsules = [cap for side in SIDES for cap in self.leg_capsules(fp, f"_{side}", f"thigh_{side}")]
