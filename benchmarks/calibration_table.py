@@ -4,8 +4,8 @@ measured safe maximum, each evaluation a full prediction on this tree.
 The unfitted prediction (the pipeline's own z = 1.05) is in the results block; this table shows the calibrated
 z-score beside it, which is a **calibration** (fitted to the measurement), and the difference between the two
 z-scores, a validity figure of the model. Brackets: 2D z in [1, 2] (the predicted weight rises through the
-measurement there); 3D z in [1.05, 3] (the unfitted 3D prediction lies far below the measurement; 3 is the upper
-end of liftpin's z range).
+measurement there); 3D z in [1.05, 3] (the unfitted 3D prediction lies below the measurement; 3 is the upper end of
+liftpin's z range).
 
 Run: ``python benchmarks/calibration_table.py [--3d] [--no-readme]`` (2D: a few minutes; 3D: several minutes a
 prediction). Prints the evaluations and rewrites the README block ``calibration``.
