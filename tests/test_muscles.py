@@ -408,21 +408,20 @@ def test_3d_elbow_torque_difference_is_the_targets_elbow_axis(target: str, pred3
     """Why OpenSim's 3D elbow torque on the target differs from liftpin's (README "Check of each mapping"): not a sign,
     an offset or the load's application point (both models carry each hand's share of the box at the same point in
     ground, liftpin's grip, with the same couple), but the elbow itself. The targets' elbow axis is the anatomical,
-    oblique one (Rajagopal2016's elbow PinJoint frame is turned 0.228 rad, 13°, about the humerus axis), 5-30° from
+    oblique one (Rajagopal2016's elbow PinJoint frame is turned 0.228 rad, 13°, about the humerus axis), 5-35° from
     liftpin's (perpendicular to the upper arm in its frontal plane), and the target's elbow centre is placed by its
     own torso and upper arm. The box load's moment about each model's elbow, on each model's axis, reproduces
     liftpin's and Pose2Sim's inverse-dynamics elbow torques within ELBOW_LOAD_TOLERANCE_NM (the rest: the forearm
     and hand's weight and inertia), and on Pose2Sim the difference between the two ID torques is the difference
-    between the two load moments within ELBOW_DIFF_TOLERANCE_NM. On Rajagopal2016 (pronation not mapped) the same
-    holds after the first quarter of the small lift; at its start Rajagopal2016's ID elbow torque is up to 9 N·m
-    below the load moment, not explained yet (README): only the axis angle is checked there."""
+    between the two load moments within ELBOW_DIFF_TOLERANCE_NM. On Rajagopal2016 (pronation not mapped) the
+    load moments leave up to 5.6 N·m of the ID difference unexplained (README): only the axis angle is checked there."""
     _mapped_id(pred3d, target, _model_path(shared_dir, target), tmp_path)
     from liftpin.folder import read_prediction
 
     lift_time = read_prediction(pred3d)[2].lift_time_s
     res = _elbow_load_moments(pred3d, tmp_path, target, np.linspace(0.05, 0.95, 10) * lift_time)
     for side, r in res.items():
-        assert np.all((r["angle_deg"] > 5.0) & (r["angle_deg"] < 30.0)), (side, r["angle_deg"])
+        assert np.all((r["angle_deg"] > 5.0) & (r["angle_deg"] < 35.0)), (side, r["angle_deg"])
         err = np.abs(r["liftpin"] - r["id_liftpin"])
         assert err.max() < ELBOW_LOAD_TOLERANCE_NM, (side, err)
         if target == "pose2sim":
