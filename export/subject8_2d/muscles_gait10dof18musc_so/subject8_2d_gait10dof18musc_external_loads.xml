@@ -4,7 +4,7 @@
 <objects>
 <ExternalForce name="ground_reaction_r"><applied_to_body>calcn_r</applied_to_body><force_expressed_in_body>ground</force_expressed_in_body><point_expressed_in_body>ground</point_expressed_in_body><force_identifier>ground_force_r_v</force_identifier><point_identifier>ground_force_r_p</point_identifier><torque_identifier>ground_torque_r_</torque_identifier></ExternalForce>
 <ExternalForce name="ground_reaction_l"><applied_to_body>calcn_l</applied_to_body><force_expressed_in_body>ground</force_expressed_in_body><point_expressed_in_body>ground</point_expressed_in_body><force_identifier>ground_force_l_v</force_identifier><point_identifier>ground_force_l_p</point_identifier><torque_identifier>ground_torque_l_</torque_identifier></ExternalForce>
-<ExternalForce name="box_on_hands"><applied_to_body>torso</applied_to_body><force_expressed_in_body>ground</force_expressed_in_body><point_expressed_in_body>ground</point_expressed_in_body><force_identifier>box_force_v</force_identifier><point_identifier>box_force_p</point_identifier></ExternalForce>
+<ExternalForce name="box_on_hands"><applied_to_body>torso</applied_to_body><force_expressed_in_body>ground</force_expressed_in_body><point_expressed_in_body>ground</point_expressed_in_body><force_identifier>box_force_v</force_identifier><point_identifier>box_force_p</point_identifier><torque_identifier>box_torque_</torque_identifier></ExternalForce>
 </objects>
 <groups />
 <datafile>subject8_2d_gait10dof18musc_grf.mot</datafile>
