@@ -83,7 +83,7 @@ class NodeQuantities:
     grips: dict[str, ca.SX]  # grip point [3] by hand label ("" in 2D; "r", "l" in 3D)
     box: dict[str, ca.SX]  # box extent: x_back, x_front, z_bottom, z_top; centre [3]; a_centre [3]
     hand_forces: dict[str, ca.SX]  # force [3] of the box on each hand, applied at its grip point [N]
-    hand_moments: dict[str, ca.SX]  # couple [3] of the box on each hand, world axes [N·m] (see hand_wrenches)
+    hand_moments: dict[str, ca.SX]  # couple [3] of the box on each hand, world axes [N·m] (Flavour.hand_moments)
     contacts: list[Contact]
     body_points: list[tuple[str, ca.SX, float]]  # (name, position [3], clearance radius [m])
     trunk_inclination: ca.SX  # thorax long axis from the vertical, forward + [rad]
