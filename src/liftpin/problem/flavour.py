@@ -289,8 +289,8 @@ class Flavour:
         Each hand's force ``f_h`` [N] acts at its grip ``g_h`` [m]. The box (level, not rotating) is in moment
         balance about its centre ``c`` when the hands together add ``Σ_h (c - g_h) × f_h``; each hand adds an
         equal share of it, the smallest couples that hold the box. With one hand (2D) that is the moment of its
-        force moved to the box centre; with two hands carrying equal loads on a centre level with the grips it is
-        zero: the hands of a box held by its side faces do not carry each half of it cantilevered."""
+        force moved to the box centre; with two hands carrying equal vertical loads, the centre right above the grips'
+        mid-point, it is zero: the hands of a box held by its side faces do not carry each half of it cantilevered."""
         terms = [ca.cross(centre - grips[h], forces[h]) for h in grips]
         total = sum(terms[1:], terms[0])
         share = total if len(terms) == 1 else total / len(terms)
