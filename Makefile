@@ -58,9 +58,11 @@ readme-studies: $(STAMP)
 
 # The default test suite (slow tests deselected; see pyproject markers) on two worker processes (pytest-xdist;
 # CI has 2 cores, and every IPOPT solve runs on one thread), then the linter. TEST_WORKERS=1 runs it serially.
+# --dist loadfile keeps each test file on one worker, so a module's fixture (a prediction) is built once, not
+# once per worker that happens to run one of its tests.
 TEST_WORKERS ?= 2
 test: $(STAMP)
-	$(BIN)/python -m pytest -m "not slow" -q -n $(TEST_WORKERS)
+	$(BIN)/python -m pytest -m "not slow" -q -n $(TEST_WORKERS) --dist loadfile
 	$(BIN)/ruff check src tests benchmarks
 
 # Speed: the symbolic dynamics, liftpin against Moco (when OpenSim is installed), then the verified reference
