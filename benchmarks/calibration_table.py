@@ -7,8 +7,8 @@ z-scores, a validity figure of the model. Brackets: 2D z in [1, 2] (the predicte
 measurement there); 3D z in [1.05, 3] (the unfitted 3D prediction lies below the measurement; 3 is the upper end of
 liftpin's z range).
 
-Run: ``python benchmarks/calibration_table.py [--3d] [--no-readme]`` (2D: a few minutes; 3D: several minutes a
-prediction). Prints the evaluations and rewrites the README block ``calibration``.
+Run: ``python benchmarks/calibration_table.py [--3d] [--no-readme]`` (2D: a few minutes; 3D: 10-30 minutes a
+prediction on this 2-core machine). Prints the evaluations and rewrites the README block ``calibration``.
 """
 
 from __future__ import annotations

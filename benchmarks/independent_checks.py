@@ -407,7 +407,8 @@ def check_case(folder: Path, csv: str = "trajectories.csv") -> list[Row]:
                         f"{_t(table, kf)} (force), {_t(table, km)} (moment)"
                         + (f"; box az vs grips {az_dev.max():.1e} m/s²" if lift else ""),
                         "RNEA root generalized forces with both csv foot wrenches"
-                        + (" and the box load (W/g)(g − a_grips) at the box centre" if lift else ", no load"),
+                        + (" and the box load (W/g)(g − a_grips) at the box centre (the resultant of both hands' "
+                           "forces at their grips and their couples)" if lift else ", no load"),
                         commit))
     else:
         kf = int(np.argmax(grf_dev[:, 0]))

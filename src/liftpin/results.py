@@ -6,7 +6,8 @@ Columns of ``trajectories.csv`` (one row per time sample, 101 samples over the l
 - ``time_s``;
 - ``q_<dof>`` joint angles [deg] (translations ``pelvis_t*`` [m]), ``qd_<dof>`` [deg/s or m/s],
   ``qdd_<dof>`` [deg/s² or m/s²];
-- ``tau_<dof>`` joint torques [N·m] (global DOFs: residual generalized forces, zero up to rounding);
+- ``tau_<dof>`` joint torques [N·m; N for ``pelvis_t*``] (global DOFs: residual generalized forces, zero up to
+  rounding);
 - ``tau_upper_<dof>``, ``tau_lower_<dof>`` strength limits [N·m];
 - ground reaction on the feet: 2D (both feet together) ``grf_x_N``, ``grf_z_N``, ``cop_x_m``; 3D per foot
   ``grf_<side>_{x,y,z}_N``, ``cop_<side>_{x,y,z}_m`` (on the sole plane, within 2 mm of the floor),

@@ -2,21 +2,24 @@
 
 ``Solution.success`` is IPOPT's own success in every run *and* a re-check of every constraint at the returned
 point and on the between-node check grid; ``violated`` names each constraint row (``node<k>:<name>[entry]``,
-``s=<s>:<name>`` for a constraint-only node, ``t=<time>s:<name>`` on the check grid, or a global name) violated
+``s=<s>:<name>`` for a constraint-only node, ``t=<time>s:<name>`` on the check grid, ``stand_up<k>:<name>`` and
+``t=<time>s:stand_up:<name>`` for the standing-up phase, or a global name) violated
 by more than its tolerance, with the amount. A solution that is not trusted is *sealed* (as OpenSim Moco seals a
 failed MocoTrajectory): its trajectories, sampling and decision vector raise :class:`SealedSolutionError` until
 ``unseal()`` acknowledges the failure, so nothing downstream uses it by accident.
 
-Named quantities (``sample(s)``, ``trajectories``, ``node_trajectories``; arrays with time along axis 0):
-``time`` [s], ``s`` (t/T), ``q`` [nq] (rad, m), ``v`` [nv], ``a`` [nv], ``tau`` [nv] (N·m, N), ``tau_upper`` /
-``tau_lower`` [strength_dofs] (N·m), ``box_centre`` [3] (m), ``box_acceleration`` [3] (m/s²), ``effort``,
-``body_points`` [3 x points], ``trunk_inclination`` (rad); per contact ``c`` (``feet`` in 2D, ``r``/``l`` in 3D):
-``wrench_<c>`` [6] (force [N] and moment [N·m] about ``p_sole_<c>`` [3], world axes, on the foot); per hand ``h``
-(``hands`` in 2D, ``r``/``l`` in 3D): ``grip_<h>`` [3], ``hand_force_<h>`` [3] (the box on the hand, applied at
-``grip_<h>``), ``hand_moment_<h>`` [3] (the couple the box adds to that hand, N·m, world axes: an equal share of
-the box's moment balance, see ``Flavour.hand_moments``); ``box_velocity`` [3] (m/s); ``l5s1_moment`` (flexion
-+), ``l5s1_compression``, ``l5s1_joint_compression``, ``l5s1_shear``, ``l5s1_static_compression`` (3D also
-``l5s1_lateral_shear``); 2D ``p_midhip``; 3D ``floating_base_residual`` [6].
+Named quantities (``sample(s)``, ``trajectories``, ``node_trajectories``; arrays with time along axis 0): ``time`` [s],
+``s`` (t/T), ``q`` [nq] (rad, m), ``v`` [nv] (rad/s, m/s), ``a`` [nv] (rad/s², m/s²), ``tau`` [nv] (N·m, N),
+``tau_upper`` / ``tau_lower`` [strength_dofs] (N·m), ``box_centre`` [3] (m), ``box_acceleration`` [3] (m/s²),
+``effort``, ``body_points`` [3 x points] (m), ``trunk_inclination`` (rad); per contact ``c`` (``feet`` in 2D,
+``r``/``l`` in 3D): ``wrench_<c>`` [6] (force [N] and moment [N·m] about ``p_sole_<c>`` [3], world axes, on the foot);
+per hand ``h`` (``hands`` in 2D, ``r``/``l`` in 3D): ``grip_<h>`` [3] (m), ``hand_force_<h>`` [3] (N, world axes: the
+box on the hand, applied at ``grip_<h>``), ``hand_moment_<h>`` [3] (the couple the box adds to that hand, N·m, world
+axes: an equal share of the box's moment balance, see ``Flavour.hand_moments``); ``box_velocity`` [3] (m/s); in the
+trunk's frame at L5/S1 (x forward, y left, z along the trunk; ``flavour.l5s1_loads``): ``l5s1_moment`` (N·m, flexion +),
+``l5s1_compression``, ``l5s1_joint_compression``, ``l5s1_shear``, ``l5s1_static_compression`` (N; 3D also
+``l5s1_lateral_shear``); 2D ``p_midhip`` [3] (m); 3D ``floating_base_residual`` [6] (N for the pelvis translations, N·m
+for its rotations).
 World frame: x forward, y left, z up, origin on the floor under the ankle joint centres.
 """
 
@@ -111,7 +114,9 @@ class Solution:
     strength_dofs: list[str] = field(default_factory=list)
     contacts: list[str] = field(default_factory=list)  # "feet" or "r", "l"
     hands: list[str] = field(default_factory=list)  # "hands" or "r", "l"
-    check_grid: dict[str, object] = field(default_factory=dict)  # the between-node check, see LiftProblem.check
+    # the between-node check: LiftProblem.check (beyond_tolerance as row names; dropped when read back) plus
+    # solve's constraint_only_nodes, constraint_only_nodes_by_block and refinements
+    check_grid: dict[str, object] = field(default_factory=dict)
     failure: str | None = None  # why the run sequence stopped early, if it did
     sizes: dict[str, int] = field(default_factory=dict)  # variables, constraints, nodes of the final problem
     descriptions: dict[str, str] = field(default_factory=dict)  # models behind reported quantities, in words
@@ -251,9 +256,9 @@ class Solution:
 
 
 def cop_and_free_moment(wrench: np.ndarray, p_sole: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Centre of pressure [time x 3] on the sole plane and free moment [time] about the vertical through it of
-    wrenches [time x 6] given about ``p_sole`` [time x 3]: the force at the COP plus the free moment is the same
-    wrench exactly."""
+    """Centre of pressure [time x 3] (m) on the sole plane and free moment [time] (N·m) about the vertical through it of
+    wrenches [time x 6] (N, N·m; world axes) given about ``p_sole`` [time x 3] (m): the force at the COP plus the free
+    moment is the same wrench exactly."""
     f, m = wrench[:, 0:3], wrench[:, 3:6]
     cop = np.column_stack([p_sole[:, 0] - m[:, 1] / f[:, 2], p_sole[:, 1] + m[:, 0] / f[:, 2], p_sole[:, 2]])
     r = p_sole - cop

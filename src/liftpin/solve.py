@@ -1,5 +1,5 @@
-"""Solving a lift task, for either body flavour: the initial guess, the IPOPT runs, the between-node check and
-refinement, the Eq. 9 normalisation.
+"""Solving a lift task, for either body flavour: the initial guess, the IPOPT runs, the between-node refinement
+and its report (the check itself: :meth:`LiftProblem.check`, :meth:`StandUp.check`), the Eq. 9 normalisation.
 
 ``predict(task)`` returns a :class:`~liftpin.solution.Solution`:
 

@@ -1,20 +1,24 @@
 """Export a prediction (either flavour) to OpenSim: coordinates, ground reaction and hand loads, ExternalLoads, a
-matching model and tool setups, in ``<out>/opensim/``. The solution is re-evaluated at ``rate_hz`` (≥ 100 Hz) from its
-spline, so the files carry the predicted motion exactly, not an interpolation of the CSV.
+matching model and tool setups, in ``<out>/opensim/``. The solution is re-evaluated at ``rate_hz`` (100-2000 Hz, default
+200; ⌈T·rate⌉ + 1 evenly spaced samples over [0, T]) from its spline, so the files carry the predicted motion exactly,
+not an interpolation of the CSV.
 
 Files (``<name>`` is the study name):
 
 - ``<name>_coordinates.mot``: time [s] and every model coordinate, rotations in degrees (``inDegrees=yes``),
   translations in m, named as in ``<name>.osim``.
 - ``<name>_grf.mot``: ``ground_force_v{x,y,z}`` [N], ``ground_force_p{x,y,z}`` [m] (centre of pressure on the
-  floor), ``ground_torque_{x,y,z}`` [N·m] (free moment; zero in 2D), then ``box_force_v{x,y,z}``,
-  ``box_force_p{x,y,z}`` and ``box_torque_{x,y,z}`` (the box load on the hands: its force at the grip point,
-  and the couple that goes with it, ``Flavour.hand_moments``; in 2D the force moved to the box centre). 3D: the
+  floor), ``ground_torque_{x,y,z}`` [N·m] (free moment; zero in 2D), then ``box_force_v{x,y,z}`` [N],
+  ``box_force_p{x,y,z}`` [m] and ``box_torque_{x,y,z}`` [N·m] (the box load on the hands: its force at the grip
+  point, both flavours, and the couple that goes with it, ``Flavour.hand_moments``: in 2D the moment that moves
+  the force to the box centre, in 3D each hand's equal share of the couple balancing the box). 3D: the
   same per foot (``ground_force_r_v*``, ``ground_force_r_p*``, ``ground_torque_r_*``, then ``_l_``) and per hand
   (``box_force_r_v*``, ``box_force_r_p*``, ``box_torque_r_*``, then ``_l_``); the foot wrenches are the
   solution's own at every sample (what the between-node check tested), not an interpolation. OpenSim ground
   frame: Y up, X forward, Z right; forces act *on* the body (the floor pushes up, the box pulls down).
-- ``<name>_external_loads.xml``: the two ExternalForces (foot, hands), data file by relative path.
+- ``<name>_external_loads.xml``: the ExternalForces, each with force, point and torque columns: 2D two
+  (``ground_reaction``, ``box_on_hands``), 3D four (``ground_reaction_r``/``_l``, ``box_on_hand_r``/``_l``);
+  data file by relative path.
 - ``<name>.osim``: bodies, joints, coordinate names and ranges of the skeleton (see :mod:`.osim_model`), with a
   CoordinateActuator per coordinate.
 - ``<name>_feet_rooted.osim`` (models with a floating pelvis): the same bodies and coordinates rooted at the

@@ -8,14 +8,14 @@ coordinate gets the angle divided by the sum of the coupler slopes, read from th
 that receive each foot's and each hand's load, the joint whose reaction is the L5/S1 load, and how every target body
 is scaled to the subject (:func:`scale_factors`).
 
-The pelvis translations are not mapped one to one: the target's pelvis origin is placed so that the midpoint of
-its hip joint centres (read from the scaled target) coincides with liftpin's. A 2D prediction is split
-symmetrically: both sides get the same angles, each foot half the ground reaction (at the centre of pressure moved
-under its hip), each hand half the box load (at the box centre moved under its shoulder). Dependent coordinates
-(couplers) are written with the values the model's coupler functions give. Target coordinates outside their range
-are reported; target coordinates without a mapping are held at 0 (the model's neutral posture, not its default
-value: Pose2Sim's arms default to a T-pose) and are listed in ``unmapped``; liftpin
-coordinates that no target coordinate uses are listed in ``dropped``. Nothing is dropped silently.
+The pelvis translations are not mapped one to one: the target's pelvis origin is placed so that the midpoint of its hip
+joint centres (read from the scaled target) coincides with liftpin's. A 2D prediction is split symmetrically: both sides
+get the same angles, each foot half the ground reaction (at the centre of pressure moved under its hip), each hand half
+the box force (at the grip point, moved sideways into the plane of its shoulder) and half its couple (``box_torque``).
+Dependent coordinates (couplers) are written with the values the model's coupler functions give. Target coordinates
+outside their range are reported; target coordinates without a mapping are held at 0 (the model's neutral posture, not
+its default value: Pose2Sim's arms default to a T-pose) and are listed in ``unmapped``; liftpin coordinates that no
+target coordinate uses are listed in ``dropped``. Nothing is dropped silently.
 """
 
 from __future__ import annotations
@@ -246,17 +246,18 @@ def map_coordinates(target: Target, model_name: str, coordinate_names: list[str]
 
 def map_to_target(target_name: str, target_model: Path, model_name: str, coordinate_names: list[str],
                   time: np.ndarray, q: np.ndarray, p_midhip: np.ndarray, loads: dict[str, np.ndarray],
-                  out: Path, study: str, info: dict, dependent: dict[str, list[float]] | None = None,
-                  box_width_m: float | None = None) -> dict[str, object]:
+                  out: Path, study: str, info: dict, dependent: dict[str, list[float]] | None = None
+                  ) -> dict[str, object]:
     """Write ``<study>_<target>_coordinates.mot``, ``..._grf.mot``, ``..._external_loads.xml`` and
     ``..._actuators.xml`` for ``target_model`` (the scaled target); return the paths, the unmapped/dropped
     coordinate lists and the coordinates outside their range.
 
     ``q`` [rows x coords] in liftpin units (rad, m); ``p_midhip`` [rows x 3] the midpoint of liftpin's hip joint
-    centres in OpenSim axes [m]; ``loads`` (OpenSim axes, on the body): 2D ``grf``, ``cop`` (both feet together),
-    ``box_force``, ``box_point``, ``box_torque``; 3D ``ground_force_<s>_v``, ``ground_force_<s>_p``,
-    ``ground_torque_<s>_``, ``box_force_<s>_v``, ``box_force_<s>_p``, ``box_torque_<s>_`` for ``s`` in r,
-    l. ``info``: the target's coordinates, ranges, couplers and actuators (``opensim_tools`` ``model_info``);
+    centres in OpenSim axes [m]; ``loads`` [rows x 3] (OpenSim axes, on the body): 2D ``grf`` [N], ``cop`` [m]
+    (both feet together), ``box_force`` [N], ``box_point`` [m] (the grip), ``box_torque`` [N·m] (the couple);
+    3D ``ground_force_<s>_v`` [N], ``ground_force_<s>_p`` [m], ``ground_torque_<s>_`` [N·m],
+    ``box_force_<s>_v`` [N], ``box_force_<s>_p`` [m] (that hand's grip), ``box_torque_<s>_`` [N·m] for ``s`` in
+    r, l. ``info``: the target's coordinates, ranges, couplers and actuators (``opensim_tools`` ``model_info``);
     ``dependent``: values [rad] of the dependent coordinates computed by the model's couplers from the mapped ones
     (``opensim_tools`` ``couplers``).
     """
@@ -299,7 +300,7 @@ def map_to_target(target_name: str, target_model: Path, model_name: str, coordin
         "coordinates": write_mot(out / f"{prefix}_coordinates.mot", cols, time, data, True,
                                  f"{prefix}_coordinates"),
     }
-    labels, columns, ext = _loads(target, root, loads, box_width_m)
+    labels, columns, ext = _loads(target, root, loads)
     paths["grf"] = write_mot(out / f"{prefix}_grf.mot", labels, time, np.column_stack(columns), False,
                              f"{prefix}_grf")
     paths["external_loads"] = write_external_loads(out / f"{prefix}_external_loads.xml", f"{prefix}_loads", ext,
@@ -310,7 +311,7 @@ def map_to_target(target_name: str, target_model: Path, model_name: str, coordin
             "spread_divisors": divisors}
 
 
-def _loads(target: Target, root: ET.Element, loads: dict[str, np.ndarray], box_width_m: float | None):
+def _loads(target: Target, root: ET.Element, loads: dict[str, np.ndarray]):
     labels: list[str] = []
     columns: list[np.ndarray] = []
     ext: list[Load] = []

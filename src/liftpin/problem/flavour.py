@@ -279,7 +279,9 @@ class Flavour:
                 "centre": centre, "a_centre": a_centre}
 
     def hand_force(self, load: ca.SX, a_centre: ca.SX) -> ca.SX:
-        """Force [N] of a hand's share ``load`` [N] of the box on that hand: ``(load/g)(g - a_centre)``."""
+        """Force [N, world axes] of a hand's share ``load`` [N] of the box on that hand, ``(load/g)(g - a_centre)``
+        with ``g`` = (0, 0, −9.81) m/s² and ``a_centre`` [m/s²] the box centre's acceleration; it acts at that
+        hand's grip, with the couple of :meth:`hand_moments`."""
         return load / GRAVITY_M_S2 * (ca.DM([0.0, 0.0, -GRAVITY_M_S2]) - a_centre)
 
     @staticmethod

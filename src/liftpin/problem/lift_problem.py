@@ -344,7 +344,9 @@ class LiftProblem:
 
     def check(self, x: np.ndarray) -> dict[str, object]:
         """Every node constraint of ``x`` on the lift's between-node check grid (:meth:`check_times`): its size,
-        the largest excess per block (0 = holds everywhere on the grid), each block's tolerance, and the rows
+        the largest excess per block (0 = holds everywhere on the grid; in each row's normalised unit: torque /
+        strength, force / body weight, m, rad), each enforced block's tolerance (blocks that are only measured
+        are left out), and the rows
         beyond their tolerance as ``(name, value, lower, upper)`` at their worst sample, named
         ``t=<time>s:<row>`` (the standing-up phase's counterpart is :meth:`StandUp.check`)."""
         s = self.check_times()

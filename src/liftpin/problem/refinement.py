@@ -1,6 +1,7 @@
 """Where to add constraint-only nodes: the between-node check of one spline phase (the lift, or the standing up
 after it), shared by :meth:`liftpin.problem.lift_problem.LiftProblem.refinement_times` and
-:meth:`liftpin.problem.stand_up.StandUp.refinement_times`.
+:meth:`liftpin.problem.stand_up.StandUp.refinement_times`, and its numbers (:func:`grid_excess`), shared by
+:meth:`~liftpin.problem.lift_problem.LiftProblem.check` and :meth:`~liftpin.problem.stand_up.StandUp.check`.
 
 A phase is described by its ``margin`` function: normalised times ``s`` [len(s)] -> the signed distance of every
 node constraint row outside its bounds [rows x len(s)] (positive = violated by that much, -inf for a row the

@@ -1,6 +1,6 @@
 """Both hands on the box (spatial flavour): the distance between the grips equals the box width within ±5 mm
-(Zaman et al. 2021, Eq. 10), the grips are at the same height (Eq. 11, the box stays level) and side by side
-(the box faces forward) within ±1 cm."""
+(Zaman et al. 2021, Eq. 10), the grips are at the same height within ±5 mm (Eq. 11, the box stays level) and
+side by side within ±1 cm (the box faces forward)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,5 @@
-"""Dynamic joint strength: ``τᴸ(q, q̇) ≤ τ ≤ τᵁ(q, q̇)`` per joint, as ``τ/τᵁ ≤ 1`` and ``τ/(-τᴸ) ≥ -1``."""
+"""Dynamic joint strength: ``τᴸ(q, q̇) ≤ τ ≤ τᵁ(q, q̇)`` per joint, as ``τ/τᵁ ≤ 1`` and ``τ/(-τᴸ) ≥ -1``; ``q, q̇``
+are the joint's own, or the sums named by ``Flavour.strength_angle_of`` (3D trunk flexion)."""
 
 from __future__ import annotations
 
