@@ -2,16 +2,16 @@
 pipelines as they are (Eq. 9 of Zaman et al. 2021 / Eq. 1 of Ayoub 1998: nothing after t = T is costed).
 
 Variants of ``pipelines/subject8_2d.toml`` and ``pipelines/ayoub1998_sagittal5_16kg.toml``: the pipeline; with
-``stand_up = true`` and a free standing-up time (within 0.5-3 s); for ``subject8_2d`` also with the time fixed at
-1 s and at 2 s; ``pipelines/subject8_3d.toml`` with a free standing-up time (its Eq. 9 row is the README's results
-table). Columns: the weight and lift time, the standing-up time, the effort integrals of the lift and of
-the standing up (``∫ Σ(τ/(τᵁ−τᴸ))² dt`` [s], the objective's integrand), and the joints at a range bound at t = T
-with liftpin's test of each (``liftpin.static_ends``: forced by the task, or the objective's choice, with the
-room inside the limit). No parameter is fitted
-to the experiment. Then the 2D reference from six initial guesses with liftpin's multi-start (one Eq. 9
-normalisation for all starts, the lowest clean objective kept), with and without the standing up.
+``stand_up = true`` and a free standing-up time (within 0.5-3 s); for ``subject8_2d`` also with the time fixed at 1 s
+and at 2 s; ``pipelines/subject8_3d.toml`` with a free standing-up time (its Eq. 9 row is the README's results table),
+from the pipeline's 2D initial guess and from the six-start one (see below). Columns: the weight and lift time, the
+standing-up time, the effort integrals of the lift and of the standing up (``∫ Σ(τ/(τᵁ−τᴸ))² dt`` [s], the objective's
+integrand), and the joints at a range bound at t = T with liftpin's test of each (``liftpin.static_ends``: forced by the
+task, or the objective's choice, with the room inside the limit). No parameter is fitted to the experiment. Then the 2D
+reference from six initial guesses with liftpin's multi-start (one Eq. 9 normalisation for all starts, the lowest clean
+objective kept), with and without the standing up.
 
-Run: ``python benchmarks/stand_up.py [--no-readme]`` (about 30 minutes here alone, most of it the 3D row). Prints a
+Run: ``python benchmarks/stand_up.py [--no-readme]`` (about 45 minutes here alone, most of it the two 3D rows). Prints a
 markdown table and rewrites the README between ``<!-- stand_up:start -->`` and ``<!-- stand_up:end -->``.
 """
 
@@ -30,13 +30,20 @@ from readme_blocks import tree_commit, write_block
 from sensitivity import EXPERIMENT_N
 
 REPO = Path(__file__).resolve().parents[1]
-VARIANTS: dict[str, list[tuple[str, dict]]] = {
-    "subject8_2d": [("the pipeline (Eq. 9)", {}), ("+ standing up, free time", {"stand_up": True}),
-                    ("+ standing up in 1 s", {"stand_up": True, "stand_up_time_s": 1.0}),
-                    ("+ standing up in 2 s", {"stand_up": True, "stand_up_time_s": 2.0})],
-    "ayoub1998_sagittal5_16kg": [("the pipeline (Eq. 1)", {}), ("+ standing up, free time", {"stand_up": True})],
-    # 3D: the standing up only (the pipeline's own row is the README's results table; one 3D solve is minutes)
-    "subject8_3d": [("+ standing up, free time", {"stand_up": True})],
+START_WEIGHTS_N, START_TIMES_S = (50.0, 150.0), (1.0, 1.5, 2.0)  # the six starts: W0 [N] × T0 [s]
+SIX_STARTS = {"initial_weights_N": list(START_WEIGHTS_N), "initial_lift_times_s": list(START_TIMES_S)}
+# (label, [motion] options, [solver] options) per pipeline
+VARIANTS: dict[str, list[tuple[str, dict, dict]]] = {
+    "subject8_2d": [("the pipeline (Eq. 9)", {}, {}), ("+ standing up, free time", {"stand_up": True}, {}),
+                    ("+ standing up in 1 s", {"stand_up": True, "stand_up_time_s": 1.0}, {}),
+                    ("+ standing up in 2 s", {"stand_up": True, "stand_up_time_s": 2.0}, {})],
+    "ayoub1998_sagittal5_16kg": [("the pipeline (Eq. 1)", {}, {}),
+                                 ("+ standing up, free time", {"stand_up": True}, {})],
+    # 3D: the standing up only (the pipeline's own row is the README's results table; one 3D solve is minutes),
+    # from the pipeline's one 2D start and from the six 2D starts (3D has no multi-start of its own: its initial
+    # guess is the 2D prediction of the same task, which uses the starts)
+    "subject8_3d": [("+ standing up, free time", {"stand_up": True}, {}),
+                    ("+ standing up, free time, 2D guess from six starts", {"stand_up": True}, SIX_STARTS)],
 }
 
 
@@ -65,10 +72,10 @@ def run() -> str:
     rows = ["| case | variant | W [N] | vs experiment | T [s] | standing up [s] | ∫effort: lift / standing up [s] | "
             "at a range bound at t = T | trusted | time |", "|---|---|---|---|---|---|---|---|---|---|"]
     for name, variants in VARIANTS.items():
-        for label, motion in variants:
+        for label, motion, solver in variants:
             t0 = time.perf_counter()
             try:
-                sol = predict(_variant(name, motion))
+                sol = predict(_variant(name, motion, solver))
             except LiftpinError as err:  # a variant that cannot be posed or solved is a row, not a crash
                 text = " ".join(str(err).split()).replace("|", "\\|")
                 rows.append(f"| `{name}` | {label} | - | - | - | - | - | - | NO: {text} | "
@@ -90,8 +97,6 @@ def run() -> str:
     return "\n".join(rows)
 
 
-START_WEIGHTS_N, START_TIMES_S = (50.0, 150.0), (1.0, 1.5, 2.0)  # the six starts: W0 [N] × T0 [s]
-
 
 def starts() -> str:
     """``subject8_2d`` from six initial guesses (``solver.initial_weights_N`` × ``solver.initial_lift_times_s``,
@@ -102,8 +107,7 @@ def starts() -> str:
     rows = ["| variant | start: W₀ [N], T₀ [s] | W [N] | T [s] | J (one normalisation) | clean | kept: at a range "
             "bound at t = T |", "|---|---|---|---|---|---|---|"]
     for label, motion in (("the pipeline (Eq. 9)", {}), ("+ standing up, free time", {"stand_up": True})):
-        task = _variant("subject8_2d", motion, {"initial_weights_N": list(START_WEIGHTS_N),
-                                                "initial_lift_times_s": list(START_TIMES_S)})
+        task = _variant("subject8_2d", motion, SIX_STARTS)
         t0 = time.perf_counter()
         sol = predict(task)
         elapsed = time.perf_counter() - t0
