@@ -1,5 +1,5 @@
-"""The reference 2D predictions with the standing up after the set-down costed (``motion.stand_up``), beside the
-pipelines as they are (Eq. 9 of Zaman et al. 2021 / Eq. 1 of Ayoub 1998: nothing after t = T is costed).
+"""The reference predictions (2D, 1998, 3D) with the standing up after the set-down costed (``motion.stand_up``),
+beside the pipelines as they are (Eq. 9 of Zaman et al. 2021 / Eq. 1 of Ayoub 1998: nothing after t = T is costed).
 
 Variants of ``pipelines/subject8_2d.toml`` and ``pipelines/ayoub1998_sagittal5_16kg.toml``: the pipeline; with
 ``stand_up = true`` and a free standing-up time (within 0.5-3 s); for ``subject8_2d`` also with the time fixed at 1 s
@@ -11,7 +11,7 @@ task, or the objective's choice, with the room inside the limit). No parameter i
 reference from six initial guesses with liftpin's multi-start (one Eq. 9 normalisation for all starts, the lowest clean
 objective kept), with and without the standing up.
 
-Run: ``python benchmarks/stand_up.py [--no-readme]`` (about 45 minutes here alone, most of it the two 3D rows). Prints a
+Run: ``python benchmarks/stand_up.py [--no-readme]`` (about 40 minutes here alone, most of it the two 3D rows). Prints a
 markdown table and rewrites the README between ``<!-- stand_up:start -->`` and ``<!-- stand_up:end -->``.
 """
 
