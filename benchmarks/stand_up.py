@@ -47,11 +47,11 @@ VARIANTS: dict[str, list[tuple[str, dict, dict]]] = {
 }
 
 
-def _variant(name: str, motion: dict, solver: dict | None = None) -> LiftTask:
+def _variant(name: str, motion: dict, solver: dict) -> LiftTask:
     data = task_dict(load_task(REPO / "pipelines" / f"{name}.toml"))
     data.pop("source", None)
     data["motion"].update(motion)
-    data["solver"].update(solver or {})
+    data["solver"].update(solver)
     data["solver"]["progress"] = False
     return task_from_dict(data)
 
