@@ -56,11 +56,16 @@ def _variant(name: str, motion: dict, solver: dict) -> LiftTask:
     return task_from_dict(data)
 
 
-def _bounds(entries: list[dict]) -> str:
+def bounds_text(entries: list[dict]) -> str:
+    """The joints of ``entries`` (a list of ``Solution.range_bounds``) as "joint angle (verdict, room)" text."""
     if not entries:
         return "none"
     out = []
     for e in entries:
+        if e.get("task_margin_deg") is not None:
+            out.append(f"{e['joint']} {e['angle_deg']:.1f}° (on the {e['task_margin_deg']:g}° end margin: forced by "
+                       "the task)")
+            continue
         verdict = "not tested" if e["forced"] is None else ("forced" if e["forced"] else "choice")
         room = "" if e.get("room_deg") is None else (f", {e['room_deg']:.0f}°{'+' if e['room_is_lower_bound'] else ''}"
                                                     " of room")
@@ -91,7 +96,7 @@ def run() -> str:
             rows.append(f"| `{name}` | {label} | {sol.weight_N:.2f} | {vs} | {sol.lift_time_s:.3f} | "
                         f"{'-' if up is None else format(up['time_s'], '.3f')} | {lift:.4f} / "
                         f"{'-' if up is None else format(up['effort_integral'], '.4f')} | "
-                        f"{_bounds(sol.range_bounds['end'])} | {'yes' if trusted else 'NO: ' + sol.reason()} | "
+                        f"{bounds_text(sol.range_bounds['end'])} | {'yes' if trusted else 'NO: ' + sol.reason()} | "
                         f"{time.perf_counter() - t0:.0f} s |")
             print(rows[-1], flush=True)
     return "\n".join(rows)
@@ -123,7 +128,7 @@ def starts() -> str:
             kept = "-"
             if s["kept"]:
                 verdict = "yes" if trusted else "NO: " + sol.reason()
-                kept = (f"{_bounds(sol.range_bounds['end'])} (trusted: {verdict}; {len(sol.starts)} starts in "
+                kept = (f"{bounds_text(sol.range_bounds['end'])} (trusted: {verdict}; {len(sol.starts)} starts in "
                         f"{elapsed / 60:.1f} min)")
             rows.append(f"| {label} | {start} | {s['weight_N']:.2f} | {s['lift_time_s']:.3f} | {s['objective']:.5f} | "
                         f"{'yes' if s['clean'] else 'no'} | {kept} |")

@@ -197,3 +197,88 @@ def test_a_15kg_lift_with_the_least_static_effort_end_ends_on_it_off_every_limit
         q_ref = predict_posture(prob, 1.0, 147.15)
     assert np.max(np.abs(q_end[idx] - q_ref)) < 0.01
     assert sol.range_bounds["end"] == [], sol.range_bounds["end"]
+
+
+# --- motion.end_range_margin_deg ---------------------------------------------------------------------------------
+def _with_margin(data: dict, margin_deg: float, **motion) -> dict:
+    data["motion"] = {**data.get("motion", {}), "end_range_margin_deg": margin_deg, **motion}
+    return data
+
+
+@pytest.mark.parametrize("model", ["sagittal10", "full40"])
+def test_end_range_margin_narrows_the_end_posture_only(model: str) -> None:
+    """Both flavours: the last control point (the posture at t = T) of every rotational spline joint is 7° inside
+    its range, the pelvis translations and every other variable keep their bounds."""
+    data = small_2d_lift("m") if model == "sagittal10" else small_3d_lift("m")
+    subject = load_subject("subject8")
+    base = LiftProblem(task_from_dict(data), subject)
+    prob = LiftProblem(task_from_dict(_with_margin(data, 7.0)), subject)
+    (lb0, ub0), (lb, ub) = base.bounds(), prob.bounds()
+    lay, m = prob.layout, np.radians(7.0)
+    held = prob.end_margin_joints()
+    assert held and not any(n.startswith("pelvis_t") for n in held)
+    assert len(held) == len([n for n in prob.flavour.independent if not n.startswith("pelvis_t")])
+    changed = np.zeros(lay.nx, dtype=bool)
+    for name in held:
+        k = lay.p_index(lay.n_ctrl - 1, prob.flavour.independent.index(name))
+        assert lb[k] == pytest.approx(lb0[k] + m) and ub[k] == pytest.approx(ub0[k] - m), name
+        changed[k] = True
+    np.testing.assert_array_equal(lb[~changed], lb0[~changed])
+    np.testing.assert_array_equal(ub[~changed], ub0[~changed])
+
+
+@pytest.mark.parametrize(("model", "margin", "motion", "words"), [
+    ("sagittal10", 45.0, {}, ["motion.end_range_margin_deg", "45", "spine_flexion"]),  # range 88.2°
+    ("full40", 25.0, {}, ["motion.end_range_margin_deg", "25", "subtalar_inversion"]),  # range 40°
+    ("sagittal10", 5.0, {"end_posture_rad": {"spine_flexion": 1.08}},
+     ["motion.end_posture_rad.spine_flexion", "1.08", "5° inside"]),  # 61.9°, limit 63.5°
+])
+def test_end_range_margin_that_cannot_hold_is_refused_by_name(model, margin, motion, words) -> None:
+    data = small_2d_lift("m") if model == "sagittal10" else small_3d_lift("m")
+    with pytest.raises(LiftpinError) as err:
+        LiftProblem(task_from_dict(_with_margin(data, margin, **motion)), load_subject("subject8")).bounds()
+    for word in words:
+        assert word in str(err.value), str(err.value)
+
+
+@pytest.mark.parametrize("margin", [-1.0, 46.0, float("nan")])
+def test_end_range_margin_is_typed(margin: float) -> None:
+    with pytest.raises(LiftpinError, match="end_range_margin_deg"):
+        task_from_dict(_with_margin(small_2d_lift("m"), margin))
+
+
+def test_end_range_margin_is_refused_with_the_least_static_effort_end() -> None:
+    with pytest.raises(LiftpinError) as err:
+        task_from_dict(_with_margin(_held_15kg(end_posture="least_static_effort"), 5.0))
+    assert "motion.end_range_margin_deg" in str(err.value) and "least_static_effort" in str(err.value)
+
+
+def _fixed_150N(name: str) -> dict:
+    """The coarse 2D table lift with a 150 N box in 1.5 s (minimum effort, node-only: a few seconds)."""
+    return small_2d_lift(name, objective={"kind": "min_effort"}, motion={"box_weight_N": 150.0, "lift_time_s": 1.5},
+                         solver={"n_control_points": 8, "n_nodes": 16, "progress": False, "refine": False})
+
+
+def test_a_lift_with_an_end_margin_ends_inside_every_range_and_says_the_task_held_it() -> None:
+    """The coarse 2D table lift ends with the spine on its flexion limit; with a 5° end margin every rotational
+    joint ends at least 5° inside its range, nothing is at a range limit at t = T, and each joint on the margin is
+    reported forced by the task, in result.json's entries and in the report's words."""
+    free = predict(task_from_dict(_fixed_150N("free")))
+    assert free.success, free.reason()
+    task = task_from_dict(_with_margin(_fixed_150N("margin"), 5.0))
+    prob = LiftProblem(task, load_subject("subject8"))
+    joints = {j.name: j for j in prob.loaded.skeleton.joints}
+    skeleton = [joints[n] for n in free.joint_names]
+    assert joints_at_bounds(free.sample(np.array([1.0]))["q"][0], skeleton)  # measured: the spine at 63.5°
+    sol = predict(task)
+    assert sol.success, sol.reason()
+    q_end = sol.sample(np.array([1.0]))["q"][0]
+    assert not joints_at_bounds(q_end, skeleton)
+    m = np.radians(5.0)
+    for name in prob.end_margin_joints():
+        value = q_end[sol.joint_names.index(name)]
+        assert joints[name].lower + m - 1e-7 <= value <= joints[name].upper - m + 1e-7, name
+    end = sol.range_bounds["end"]
+    assert end and all(e["task_margin_deg"] == 5.0 and e["forced"] is True for e in end), end
+    texts = range_bound_texts({"joints_at_range_bounds": sol.range_bounds})["end"]
+    assert all("5° inside its" in t and "forced by the task (motion.end_range_margin_deg)" in t for t in texts)

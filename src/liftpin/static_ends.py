@@ -18,6 +18,9 @@ inside that limit the joint can be held while a *static* posture still holds the
   be held off the limit; the lift's objective, which costs the effort of the motion up to t = T and nothing
   after it, put the joint there).
 
+With ``motion.end_range_margin_deg`` the end posture is held that far inside every range by the task: a joint on
+that narrowed bound at t = T is listed too (``task_margin_deg``), forced by the task, and not tested.
+
 Only the independent joints of the flavour are tested (an eliminated joint, such as the sagittal10 pelvis tilt, is
 reported with ``forced = None``). The static posture is a necessary condition of the lift, not the lift: "choice"
 says that the start or end could be held off the limit, not that the whole lift would be as good.
@@ -189,6 +192,24 @@ class StaticHold:
         return ok, why
 
 
+def joints_at_end_margin(q: np.ndarray, joints, margin_deg: float) -> list[dict]:
+    """The joints of ``joints`` (skeleton joints, as in :func:`joints_at_bounds`, with ``q`` [rad] in the same
+    order) within :data:`AT_BOUND_RAD` of the bound ``margin_deg`` inside their range (``motion.end_range_margin_deg``):
+    as :func:`joints_at_bounds`'s entries (``limit_deg`` the range limit) with ``task_margin_deg``, ``forced`` True,
+    ``room_deg`` None and the reason in ``why``."""
+    m = np.radians(margin_deg)
+    out = []
+    for value, joint in zip(q, joints, strict=True):
+        d_lo, d_hi = abs(value - (joint.lower + m)), abs(value - (joint.upper - m))
+        if min(d_lo, d_hi) <= AT_BOUND_RAD:
+            side = "lower" if d_lo < d_hi else "upper"
+            out.append({"joint": joint.name, "limit": side, "angle_deg": float(np.degrees(value)),
+                        "limit_deg": float(np.degrees(joint.lower if side == "lower" else joint.upper)),
+                        "task_margin_deg": float(margin_deg), "room_deg": None, "forced": True,
+                        "why": f"held by the task {margin_deg:g}° inside its range (motion.end_range_margin_deg)"})
+    return out
+
+
 def range_bounds(prob, x: np.ndarray, margin: float = FORCED_MARGIN_RAD) -> dict[str, list[dict]]:
     """Joints at a range limit at the start (``"start"``) and at the end (``"end"``) of the lift ``x`` of
     ``prob`` (:func:`joints_at_bounds`), each with ``room_deg`` (how far inside that limit a static posture still
@@ -213,6 +234,11 @@ def range_bounds(prob, x: np.ndarray, margin: float = FORCED_MARGIN_RAD) -> dict
             room, why = hold.room(fl.independent.index(name), entry["limit"])
             entry.update(room_deg=float(np.degrees(room)), room_is_lower_bound=not why, forced=bool(room < margin),
                          why=why)
+        end_margin = prob.task.motion.end_range_margin_deg
+        if key == "end" and end_margin > 0:
+            held = prob.end_margin_joints()
+            found += joints_at_end_margin(q[row][[names.index(n) for n in held]], [joints[n] for n in held],
+                                          end_margin)
         out[key] = found
     return out
 

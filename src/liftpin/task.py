@@ -127,7 +127,14 @@ class Motion:
     (:mod:`liftpin.problem.stand_up`): it holds strength, foot contact and balance, carries no load, and its
     effort is added to the lift's (``∫₀ᵀ effort dt + ∫ effort dt`` over the return, in both objectives), so the
     set-down posture pays for the standing up it leaves. ``False`` (default): Eq. 9 of Zaman et al. (2021) and
-    Ayoub (1998) Eq. 1, where nothing after t = T is costed."""
+    Ayoub (1998) Eq. 1, where nothing after t = T is costed.
+
+    ``end_range_margin_deg`` [deg] keeps every rotational spline joint of the flavour (the independent joints;
+    not the pelvis translations, nor an eliminated joint such as the sagittal10 pelvis tilt) at least this far
+    inside its range at t = T: a task demand ("no joint at the end of its range at the set-down"), which the
+    joints it holds report as forced by the task. 0 (default): the ranges themselves. An angle of
+    ``end_posture_rad`` must respect it; refused with ``end_posture = "least_static_effort"``, which fixes the
+    end."""
 
     lift_time_s: number(0.1, 10.0) | None = None
     lift_time_bounds_s: pair(0.1, 10.0) = (0.5, 3.0)
@@ -138,6 +145,7 @@ class Motion:
     hold_end_s: number(0.0, 600.0) = 0.0
     end_posture: Literal["free", "least_static_effort"] = "free"
     stand_up: bool = False
+    end_range_margin_deg: number(0.0, 45.0) = 0.0
     stand_up_time_s: number(0.1, 10.0) | None = None
     stand_up_time_bounds_s: pair(0.1, 10.0) = STAND_UP_TIME_BOUNDS_S
 
@@ -459,6 +467,10 @@ class LiftTask:
             if why:
                 raise InvalidFieldError("motion.end_posture", motion.end_posture,
                                         f"'free'; 'least_static_effort' needs {why}", source)
+            if motion.end_range_margin_deg > 0:
+                raise InvalidFieldError("motion.end_range_margin_deg", motion.end_range_margin_deg,
+                                        "0 with motion.end_posture = 'least_static_effort' (that posture fixes the "
+                                        "end; it lies within the ranges)", source)
         if table.kind == "table":  # the box ends resting on the table
             if table.height_m > end.box_bottom_z_m + 1e-9:
                 raise InvalidFieldError("end.box_bottom_z_m", end.box_bottom_z_m,

@@ -504,6 +504,32 @@ class LiftProblem:
         o_end = self.node_function(z_end)[1]  # c_effort · T · effort(s = 1)
         return hold * o_end / x[self.layout.t_index]
 
+    def end_margin_joints(self) -> list[str]:
+        """The joints that ``motion.end_range_margin_deg`` holds inside their ranges at t = T: the rotational
+        independent joints (not ``pelvis_t*``)."""
+        return [n for n in self.flavour.independent if not n.startswith("pelvis_t")]
+
+    def _end_range_margin(self, lbx: np.ndarray, ubx: np.ndarray, joints: dict) -> None:
+        """Narrow the last control point's bounds (the posture at t = T) by ``motion.end_range_margin_deg`` for
+        :meth:`end_margin_joints`; an angle fixed by ``motion.end_posture_rad`` must already lie inside."""
+        margin_deg = self.task.motion.end_range_margin_deg
+        if margin_deg <= 0:
+            return
+        lay, fl, m = self.layout, self.flavour, np.radians(margin_deg)
+        fixed = self.task.motion.end_posture_rad
+        for name in self.end_margin_joints():
+            lo, hi = joints[name].lower, joints[name].upper
+            if hi - lo <= 2 * m:
+                raise InvalidFieldError("motion.end_range_margin_deg", margin_deg,
+                                        f"less than half the range of {name} ({np.degrees(hi - lo):.4g}°) in "
+                                        f"{self.name}")
+            if name in fixed and not lo + m <= fixed[name] <= hi - m:
+                raise InvalidFieldError(f"motion.end_posture_rad.{name}", fixed[name],
+                                        f"at least motion.end_range_margin_deg = {margin_deg:g}° inside the range "
+                                        f"[{lo:.4g}, {hi:.4g}] rad")
+            k = lay.p_index(lay.n_ctrl - 1, fl.independent.index(name))
+            lbx[k], ubx[k] = max(lbx[k], lo + m), min(ubx[k], hi - m)
+
     def bounds(self) -> tuple[np.ndarray, np.ndarray]:
         """Variable bounds: joint ranges on the control points (fixed start/end postures by joint name, and
         :attr:`fixed_end`), the weight and time bounds of the task. The extra channels are free (their rows bound
@@ -526,6 +552,7 @@ class LiftProblem:
                                             f"{hi:.4g}] rad")
                 k = lay.p_index(row, fl.independent.index(name))
                 lbx[k] = ubx[k] = angle
+        self._end_range_margin(lbx, ubx, joints)
         if self.stand_up is not None:
             self.stand_up.bound_variables(lbx, ubx)
         if self.fixed_end is not None:

@@ -144,15 +144,19 @@ def strength_ratio_limits(result: dict, threshold: float = 0.999) -> list[str]:
 def range_bound_texts(result: dict) -> dict[str, list[str]]:
     """``result.json``'s ``joints_at_range_bounds`` in words, by instant ("start", "end"): "spine_flexion at its
     upper limit (63.5°): the objective's choice; the box could be held with it 13.7° inside (further in: strength:
-    spine extension needs 287 N·m, can give 286 N·m (100 %))" or "...: forced by the task (...)". Nothing for a
-    result written before the test existed."""
+    spine extension needs 287 N·m, can give 286 N·m (100 %))" or "...: forced by the task (...)", and a joint that
+    ``motion.end_range_margin_deg`` holds inside its range as such. Nothing for a result written before the test
+    existed."""
     out: dict[str, list[str]] = {}
     for instant, entries in (result.get("joints_at_range_bounds") or {}).items():
         texts = []
         for e in entries:
             head = f"{e['joint']} at its {e['limit']} limit ({e['limit_deg']:.1f}°)"
             room, why = e.get("room_deg"), _why_words(e.get("why") or "")
-            if e.get("forced") is None:
+            if e.get("task_margin_deg") is not None:
+                texts.append(f"{e['joint']} {e['task_margin_deg']:g}° inside its {e['limit']} limit "
+                             f"({e['limit_deg']:.1f}°): forced by the task (motion.end_range_margin_deg)")
+            elif e.get("forced") is None:
                 texts.append(f"{head}: not tested ({e.get('why') or 'no test'})")
             elif e["forced"]:
                 held = f"at most {room:.1f}° inside it" if room and room > 0 else "not even 1° inside it"

@@ -1,0 +1,115 @@
+"""What ending inside the joint ranges costs the table-end references (issue 11, Done-when "end upright").
+
+The reference pipelines ``subject8_2d`` and ``subject8_3d`` (Eq. 9 of Zaman et al. 2021, box set down on a 1 m
+table) end with joints on a range limit at t = T, the objective's choice by liftpin's static test
+(``liftpin.static_ends``: a static posture holds the box there with the joint well inside its limit). This script
+measures what the dynamic optimum loses when the task keeps the end off every limit: it solves the pipeline, then
+the same task with ``motion.end_range_margin_deg`` (every rotational spline joint at least that far inside its range
+at t = T). Each row: the weight, its change against the pipeline and against the experiment (233.73 N), the lift
+time, the lift's effort integral (``∫ Σ(τ/(τᵁ−τᴸ))² dt`` [s], the objective's integrand), the end angles of the
+sagittal joints, the joints at a range bound or on the margin at t = T, whether the result is trusted, and the
+time. Eq. 9's objective value is not compared: every solve normalises it by its own single-objective optima. No
+parameter is fitted to the experiment.
+
+Run: ``python benchmarks/end_off_limits.py [--3d] [--margins 5 10] [--no-readme]`` (2D about 30 s a solve here;
+``--3d`` adds the 3D pipeline and its first margin, about 15 min a solve). Prints a markdown table and rewrites the
+README between ``<!-- end_limits:start -->`` and ``<!-- end_limits:end -->`` (refuses when the markers are missing).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from liftpin.exceptions import LiftpinError
+from liftpin.problem.splines import trapezoid_weights
+from liftpin.results import task_dict
+from liftpin.solve import predict
+from liftpin.task import LiftTask, load_task, task_from_dict
+from readme_blocks import read_block, tree_commit, write_block
+from sensitivity import EXPERIMENT_N
+from stand_up import bounds_text
+
+REPO = Path(__file__).resolve().parents[1]
+# sagittal end angles shown [deg]: 2D joint names; in 3D the right side and the two trunk joints
+ANGLES = {"subject8_2d": ("spine_flexion", "hip_flexion", "knee_flexion", "ankle_dorsiflexion"),
+          "subject8_3d": ("lumbar_flexion", "thoracic_flexion", "hip_flexion_r", "knee_flexion_r",
+                          "ankle_dorsiflexion_r")}
+
+
+def _task(name: str, margin_deg: float) -> LiftTask:
+    """Pipeline ``name`` with ``motion.end_range_margin_deg = margin_deg`` (progress lines off)."""
+    data = task_dict(load_task(REPO / "pipelines" / f"{name}.toml"))
+    data.pop("source", None)
+    data["motion"]["end_range_margin_deg"] = float(margin_deg)
+    data["solver"]["progress"] = False
+    return task_from_dict(data)
+
+
+def run(name: str, margins: list[float]) -> list[str]:
+    """The rows of pipeline ``name``: the pipeline (margin 0), then one solve per margin [deg]."""
+    rows: list[str] = []
+    reference_W = None
+    for margin in [0.0, *margins]:
+        label = "the pipeline (Eq. 9)" if margin == 0 else f"end {margin:g}° inside every range"
+        t0 = time.perf_counter()
+        try:
+            sol = predict(_task(name, margin))
+        except LiftpinError as err:  # a variant that cannot be posed or solved is a row, not a crash
+            text = " ".join(str(err).split()).replace("|", "\\|")
+            rows.append(f"| `{name}` | {label} | - | - | - | - | - | - | - | NO: {text} | "
+                        f"{time.perf_counter() - t0:.0f} s |")
+            print(rows[-1], flush=True)
+            continue
+        trusted = sol.success
+        if not trusted:
+            sol.unseal()
+        lift = sol.lift_time_s * float(trapezoid_weights(sol.node_s) @ sol.node_trajectories["effort"].ravel())
+        if margin == 0:
+            reference_W = sol.weight_N
+        change = "-" if margin == 0 or reference_W is None else f"{100.0 * (sol.weight_N / reference_W - 1.0):+.1f} %"
+        end = sol.sample(np.array([1.0]))["q"][0]
+        angles = ", ".join(f"{n} {np.degrees(end[sol.joint_names.index(n)]):.1f}" for n in ANGLES[name])
+        rows.append(f"| `{name}` | {label} | {sol.weight_N:.2f} | {change} | "
+                    f"{100.0 * (sol.weight_N / EXPERIMENT_N - 1.0):+.1f} % | {sol.lift_time_s:.3f} | {lift:.4f} | "
+                    f"{angles} | {bounds_text(sol.range_bounds['end'])} | "
+                    f"{'yes' if trusted else 'NO: ' + sol.reason()} | {time.perf_counter() - t0:.0f} s |")
+        print(rows[-1], flush=True)
+    return rows
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--3d", dest="spatial", action="store_true",
+                        help="also subject8_3d with the first margin (about 15 min a solve)")
+    parser.add_argument("--margins", type=float, nargs="+", default=[5.0, 10.0],
+                        help="motion.end_range_margin_deg values [deg] (default 5 10)")
+    parser.add_argument("--no-readme", action="store_true", help="print only; leave README.md alone")
+    args = parser.parse_args()
+    if any(not (0.0 < m <= 45.0) for m in args.margins):
+        parser.error("--margins must lie in (0, 45] degrees")
+    if not args.no_readme:
+        read_block("end_limits")  # the markers exist, or nothing is computed
+    commit = tree_commit()
+    rows = ["| case | variant | W [N] | vs the pipeline | vs experiment | T [s] | ∫effort [s] | end angles [°] | "
+            "at a range bound (or on the margin) at t = T | trusted | time |",
+            "|---|---|---|---|---|---|---|---|---|---|---|"]
+    rows += run("subject8_2d", args.margins)
+    if args.spatial:
+        rows += run("subject8_3d", args.margins[:1])
+    body = (f"Generated by `python benchmarks/end_off_limits.py{' --3d' if args.spatial else ''}` at commit {commit} "
+            "(this 2-core machine; each pipeline, then the same task with `motion.end_range_margin_deg`; \"room\": "
+            "how far inside its limit a static posture still holds the box, `liftpin.static_ends`):\n\n"
+            + "\n".join(rows))
+    print(body)
+    if not args.no_readme:
+        write_block("end_limits", body)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
