@@ -18,7 +18,7 @@ import pytest
 from liftpin.exceptions import LiftpinError
 from liftpin.problem.lift_problem import WEIGHT_SCALE_N, LiftProblem
 from liftpin.report.limits import range_bound_texts
-from liftpin.solve import _single_thread, predict, predict_posture
+from liftpin.solve import _single_thread, initial_guess, predict, predict_posture
 from liftpin.static_ends import (
     AT_BOUND_RAD,
     LEAST_EFFORT_PULL,
@@ -38,10 +38,10 @@ def _joint(name: str, lower: float, upper: float) -> SimpleNamespace:
 
 def test_joints_at_bounds_finds_limits_within_half_a_degree_and_skips_translations():
     joints = [_joint("pelvis_tx", -1.0, 1.0), _joint("hip", -0.5, 2.0), _joint("knee", 0.0, 2.5),
-              _joint("spine", -0.4, 1.1)]
-    q = np.array([1.0, 2.0 - 0.9 * AT_BOUND_RAD, 1.0, -0.4 + 1.1 * AT_BOUND_RAD])
+              _joint("spine", -0.4, 1.1), _joint("pelvis_tilt", -1.5, 1.5)]
+    q = np.array([1.0, 2.0 - 0.9 * AT_BOUND_RAD, 1.0, -0.4 + 1.1 * AT_BOUND_RAD, -1.5])
     found = joints_at_bounds(q, joints)
-    assert [(e["joint"], e["limit"]) for e in found] == [("hip", "upper")]
+    assert [(e["joint"], e["limit"]) for e in found] == [("hip", "upper"), ("pelvis_tilt", "lower")]
     assert found[0]["limit_deg"] == pytest.approx(np.degrees(2.0))
     assert found[0]["angle_deg"] == pytest.approx(np.degrees(q[1]))
 
@@ -205,31 +205,46 @@ def _with_margin(data: dict, margin_deg: float, **motion) -> dict:
     return data
 
 
-@pytest.mark.parametrize("model", ["sagittal10", "full40"])
-def test_end_range_margin_narrows_the_end_posture_only(model: str) -> None:
-    """Both flavours: the last control point (the posture at t = T) of every rotational spline joint is 7° inside
-    its range, the pelvis translations and every other variable keep their bounds."""
+SAGITTAL10_HELD = ["hip_flexion", "knee_flexion", "ankle_dorsiflexion", "spine_flexion", "shoulder_flexion",
+                   "elbow_flexion"]  # its pelvis tilt is eliminated, its MTP held at 0
+
+
+@pytest.mark.parametrize(("model", "stand_up"), [("sagittal10", False), ("full40", False), ("sagittal10", True)])
+def test_end_range_margin_narrows_the_end_posture_only(model: str, stand_up: bool) -> None:
+    """Both flavours: the end posture's control points (the last three, which the static end ties together, and
+    with ``stand_up`` the phase's first three, tied to it) of every revolute spline joint are 7° inside its range;
+    the pelvis translations and every other variable keep their bounds; the full40 pelvis rotations are held."""
     data = small_2d_lift("m") if model == "sagittal10" else small_3d_lift("m")
+    if stand_up:
+        data["motion"] = {**data["motion"], "stand_up": True}
     subject = load_subject("subject8")
     base = LiftProblem(task_from_dict(data), subject)
     prob = LiftProblem(task_from_dict(_with_margin(data, 7.0)), subject)
     (lb0, ub0), (lb, ub) = base.bounds(), prob.bounds()
     lay, m = prob.layout, np.radians(7.0)
     held = prob.end_margin_joints()
-    assert held and not any(n.startswith("pelvis_t") for n in held)
-    assert len(held) == len([n for n in prob.flavour.independent if not n.startswith("pelvis_t")])
+    if model == "sagittal10":
+        assert held == SAGITTAL10_HELD
+    else:
+        translations = {"pelvis_tx", "pelvis_ty", "pelvis_tz"}
+        assert {"pelvis_tilt", "pelvis_list", "pelvis_rotation"} <= set(held) and not translations & set(held)
+        assert len(held) == len(prob.flavour.independent) - len(translations & set(prob.flavour.independent))
     changed = np.zeros(lay.nx, dtype=bool)
     for name in held:
-        k = lay.p_index(lay.n_ctrl - 1, prob.flavour.independent.index(name))
-        assert lb[k] == pytest.approx(lb0[k] + m) and ub[k] == pytest.approx(ub0[k] - m), name
-        changed[k] = True
+        j = prob.flavour.independent.index(name)
+        ks = [lay.p_index(i, j) for i in (lay.n_ctrl - 3, lay.n_ctrl - 2, lay.n_ctrl - 1)]
+        ks += [lay.r_index(i, j) for i in range(3)] if stand_up else []
+        for k in ks:
+            assert lb[k] == pytest.approx(lb0[k] + m) and ub[k] == pytest.approx(ub0[k] - m), name
+            changed[k] = True
     np.testing.assert_array_equal(lb[~changed], lb0[~changed])
     np.testing.assert_array_equal(ub[~changed], ub0[~changed])
 
 
 @pytest.mark.parametrize(("model", "margin", "motion", "words"), [
-    ("sagittal10", 45.0, {}, ["motion.end_range_margin_deg", "45", "spine_flexion"]),  # range 88.2°
-    ("full40", 25.0, {}, ["motion.end_range_margin_deg", "25", "subtalar_inversion"]),  # range 40°
+    ("sagittal10", 44.5, {}, ["motion.end_range_margin_deg", "44.5", "less than 44.1°", "spine_flexion (88.2°)"]),
+    ("full40", 10.0, {}, ["motion.end_range_margin_deg", "less than 10°", "thoracic_bending (20°)"]),
+    ("full40", 25.0, {}, ["motion.end_range_margin_deg", "25", "thoracic_bending"]),
     ("sagittal10", 5.0, {"end_posture_rad": {"spine_flexion": 1.08}},
      ["motion.end_posture_rad.spine_flexion", "1.08", "5° inside"]),  # 61.9°, limit 63.5°
 ])
@@ -247,10 +262,22 @@ def test_end_range_margin_is_typed(margin: float) -> None:
         task_from_dict(_with_margin(small_2d_lift("m"), margin))
 
 
-def test_end_range_margin_is_refused_with_the_least_static_effort_end() -> None:
-    with pytest.raises(LiftpinError) as err:
-        task_from_dict(_with_margin(_held_15kg(end_posture="least_static_effort"), 5.0))
-    assert "motion.end_range_margin_deg" in str(err.value) and "least_static_effort" in str(err.value)
+def test_least_static_effort_end_is_sought_within_the_end_margin() -> None:
+    """The coarse 15 kg held lift's least-static-effort end has its hip 12.4° inside its extension limit (measured;
+    every other joint 17° or more inside its range). With a 15° end margin that posture is sought within the margin:
+    every joint lies 15° inside its range and the hip on the margin."""
+    task = task_from_dict(_with_margin(_held_15kg(end_posture="least_static_effort"), 15.0))
+    prob = LiftProblem(task, load_subject("subject8"))
+    lbx, ubx = prob.bounds()
+    x0 = np.clip(initial_guess(prob, 147.15, 1.5, progress=False), lbx, ubx)
+    end = least_static_effort_end(prob, x0)
+    joints = {j.name: j for j in prob.loaded.skeleton.joints}
+    m = np.radians(15.0)
+    for name in prob.end_margin_joints():
+        value = end[prob.flavour.independent.index(name)]
+        assert joints[name].lower + m - 1e-7 <= value <= joints[name].upper - m + 1e-7, name
+    hip = end[prob.flavour.independent.index("hip_flexion")]
+    assert hip == pytest.approx(joints["hip_flexion"].lower + m, abs=np.radians(0.5))
 
 
 def _fixed_150N(name: str) -> dict:

@@ -41,13 +41,17 @@ EDGE = ("a posture within the diagnosis's tolerance exists (0.1 % of a strength,
 PULL_WEIGHT = 1e-2  # static effort + this x |q - q_predicted|^2 [1/rad^2]: the posture nearest the prediction
 
 
+TRANSLATIONS = ("pelvis_tx", "pelvis_ty", "pelvis_tz")
+
+
 def joints_at_bounds(q: np.ndarray, joints) -> list[dict]:
     """The rotational joints of ``joints`` (skeleton joints with ``name``, ``lower``, ``upper`` [rad]) whose angle
     in ``q`` [rad, one value per joint, in that order] is within :data:`AT_BOUND_RAD` of a limit: name, which limit
-    ("lower"/"upper"), the angle and the limit [deg]. Translations (``pelvis_t*``) are skipped."""
+    ("lower"/"upper"), the angle and the limit [deg]. Translations (a ``prismatic`` joint, or one named in
+    :data:`TRANSLATIONS`) are skipped; the pelvis rotations (``pelvis_tilt`` too) are not."""
     out = []
     for value, joint in zip(q, joints, strict=True):
-        if joint.name.startswith("pelvis_t"):
+        if getattr(joint, "kind", "revolute") == "prismatic" or joint.name in TRANSLATIONS:
             continue
         d_lo, d_hi = abs(value - joint.lower), abs(value - joint.upper)
         if min(d_lo, d_hi) <= AT_BOUND_RAD:
@@ -222,8 +226,12 @@ def range_bounds(prob, x: np.ndarray, margin: float = FORCED_MARGIN_RAD) -> dict
     names = list(prob.loaded.model.names[1:])
     q = np.asarray(prob.sample(x, np.array([0.0, 1.0]))["q"])
     out = {}
+    end_margin = prob.task.motion.end_range_margin_deg
+    held = prob.end_margin_joints() if end_margin > 0 else []
     for row, (key, s) in enumerate((("start", 0.0), ("end", 1.0))):
-        found = joints_at_bounds(q[row], [joints[nm] for nm in names])
+        # at the end, the joints the margin holds are listed on its narrowed bound below, not tested here
+        tested = [nm for nm in names if key == "start" or nm not in held]
+        found = joints_at_bounds(q[row][[names.index(nm) for nm in tested]], [joints[nm] for nm in tested])
         hold = None
         for entry in found:
             name = entry["joint"]
@@ -234,9 +242,7 @@ def range_bounds(prob, x: np.ndarray, margin: float = FORCED_MARGIN_RAD) -> dict
             room, why = hold.room(fl.independent.index(name), entry["limit"])
             entry.update(room_deg=float(np.degrees(room)), room_is_lower_bound=not why, forced=bool(room < margin),
                          why=why)
-        end_margin = prob.task.motion.end_range_margin_deg
-        if key == "end" and end_margin > 0:
-            held = prob.end_margin_joints()
+        if key == "end" and held:
             found += joints_at_end_margin(q[row][[names.index(n) for n in held]], [joints[n] for n in held],
                                           end_margin)
         out[key] = found

@@ -129,12 +129,13 @@ class Motion:
     set-down posture pays for the standing up it leaves. ``False`` (default): Eq. 9 of Zaman et al. (2021) and
     Ayoub (1998) Eq. 1, where nothing after t = T is costed.
 
-    ``end_range_margin_deg`` [deg] keeps every rotational spline joint of the flavour (the independent joints;
-    not the pelvis translations, nor an eliminated joint such as the sagittal10 pelvis tilt) at least this far
-    inside its range at t = T: a task demand ("no joint at the end of its range at the set-down"), which the
-    joints it holds report as forced by the task. 0 (default): the ranges themselves. An angle of
-    ``end_posture_rad`` must respect it; refused with ``end_posture = "least_static_effort"``, which fixes the
-    end."""
+    ``end_range_margin_deg`` [deg] keeps every revolute spline joint of the flavour (the independent joints, the
+    pelvis rotations included; not the pelvis translations, nor an eliminated joint such as the sagittal10 pelvis
+    tilt) at least this far inside its range at t = T: a task demand ("no joint at the end of its range at the
+    set-down"), which the joints it holds report as forced by the task. 0 (default): the ranges themselves. It
+    must be less than half the narrowest of those ranges (44.1° in sagittal10, 10° in full40, whose thoracic
+    bending spans 20°); an angle of ``end_posture_rad`` must respect it, and the least-static-effort end
+    (``end_posture``) is sought within it."""
 
     lift_time_s: number(0.1, 10.0) | None = None
     lift_time_bounds_s: pair(0.1, 10.0) = (0.5, 3.0)
@@ -467,10 +468,6 @@ class LiftTask:
             if why:
                 raise InvalidFieldError("motion.end_posture", motion.end_posture,
                                         f"'free'; 'least_static_effort' needs {why}", source)
-            if motion.end_range_margin_deg > 0:
-                raise InvalidFieldError("motion.end_range_margin_deg", motion.end_range_margin_deg,
-                                        "0 with motion.end_posture = 'least_static_effort' (that posture fixes the "
-                                        "end; it lies within the ranges)", source)
         if table.kind == "table":  # the box ends resting on the table
             if table.height_m > end.box_bottom_z_m + 1e-9:
                 raise InvalidFieldError("end.box_bottom_z_m", end.box_bottom_z_m,

@@ -505,30 +505,43 @@ class LiftProblem:
         return hold * o_end / x[self.layout.t_index]
 
     def end_margin_joints(self) -> list[str]:
-        """The joints that ``motion.end_range_margin_deg`` holds inside their ranges at t = T: the rotational
-        independent joints (not ``pelvis_t*``)."""
-        return [n for n in self.flavour.independent if not n.startswith("pelvis_t")]
+        """The joints that ``motion.end_range_margin_deg`` holds inside their ranges at t = T: the revolute
+        independent joints (not the pelvis translations)."""
+        joints = {j.name: j for j in self.loaded.skeleton.joints}
+        return [n for n in self.flavour.independent if joints[n].kind == "revolute"]
 
     def _end_range_margin(self, lbx: np.ndarray, ubx: np.ndarray, joints: dict) -> None:
-        """Narrow the last control point's bounds (the posture at t = T) by ``motion.end_range_margin_deg`` for
-        :meth:`end_margin_joints`; an angle fixed by ``motion.end_posture_rad`` must already lie inside."""
+        """Narrow the bounds of the posture at t = T (the last control point) by ``motion.end_range_margin_deg``
+        for :meth:`end_margin_joints`, and those of the points the static end (the last three) and the standing-up
+        phase's start (its first three) tie to it, so that an initial guess clipped to the bounds keeps them
+        tied; an angle fixed by ``motion.end_posture_rad`` must already lie inside. The margin must be less than
+        half the narrowest of those ranges (the refusal names that joint and the largest margin allowed)."""
         margin_deg = self.task.motion.end_range_margin_deg
         if margin_deg <= 0:
             return
         lay, fl, m = self.layout, self.flavour, np.radians(margin_deg)
+        held = self.end_margin_joints()
+        narrowest = min(held, key=lambda n: joints[n].upper - joints[n].lower)
+        span = joints[narrowest].upper - joints[narrowest].lower
+        if span <= 2 * m:
+            raise InvalidFieldError("motion.end_range_margin_deg", margin_deg,
+                                    f"less than {np.degrees(span) / 2:.4g}° in {self.name}: half the range of "
+                                    f"{narrowest} ({np.degrees(span):.4g}°), its narrowest held joint")
+        disabled = self.task.constraints.disabled
+        rows = [lay.n_ctrl - 1] + ([lay.n_ctrl - 2, lay.n_ctrl - 3] if "static_end" not in disabled else [])
         fixed = self.task.motion.end_posture_rad
-        for name in self.end_margin_joints():
+        for name in held:
             lo, hi = joints[name].lower, joints[name].upper
-            if hi - lo <= 2 * m:
-                raise InvalidFieldError("motion.end_range_margin_deg", margin_deg,
-                                        f"less than half the range of {name} ({np.degrees(hi - lo):.4g}°) in "
-                                        f"{self.name}")
             if name in fixed and not lo + m <= fixed[name] <= hi - m:
                 raise InvalidFieldError(f"motion.end_posture_rad.{name}", fixed[name],
                                         f"at least motion.end_range_margin_deg = {margin_deg:g}° inside the range "
                                         f"[{lo:.4g}, {hi:.4g}] rad")
-            k = lay.p_index(lay.n_ctrl - 1, fl.independent.index(name))
-            lbx[k], ubx[k] = max(lbx[k], lo + m), min(ubx[k], hi - m)
+            j = fl.independent.index(name)
+            ks = [lay.p_index(i, j) for i in rows]
+            if self.stand_up is not None and "stand_up_start" not in disabled:
+                ks += [lay.r_index(i, j) for i in range(3)]
+            for k in ks:
+                lbx[k], ubx[k] = max(lbx[k], lo + m), min(ubx[k], hi - m)
 
     def bounds(self) -> tuple[np.ndarray, np.ndarray]:
         """Variable bounds: joint ranges on the control points (fixed start/end postures by joint name, and
@@ -552,9 +565,9 @@ class LiftProblem:
                                             f"{hi:.4g}] rad")
                 k = lay.p_index(row, fl.independent.index(name))
                 lbx[k] = ubx[k] = angle
-        self._end_range_margin(lbx, ubx, joints)
         if self.stand_up is not None:
             self.stand_up.bound_variables(lbx, ubx)
+        self._end_range_margin(lbx, ubx, joints)
         if self.fixed_end is not None:
             for j, angle in enumerate(self.fixed_end):
                 k = lay.p_index(lay.n_ctrl - 1, j)

@@ -156,8 +156,12 @@ def _headline(pred: PredictionFolder) -> str:
     if any(bounds.values()):
         items = "".join(f"<li>{_e(when)}: {_e(text)}</li>" for key, when in (("start", "t = 0"), ("end", "t = T"))
                         for text in bounds.get(key, []))
+        margin = any(e.get("task_margin_deg") is not None
+                     for e in (result.get("joints_at_range_bounds") or {}).get("end", []))
+        also = ("; a joint that the task's end margin, motion.end_range_margin_deg, holds inside its range is listed "
+                "as such, not tested") if margin else ""
         out.append("<p><b>Joints at a range limit</b> (tested: how far inside its limit each could be held with "
-                   "the box still held statically at its place):</p><ul class=\"limits\">" + items + "</ul>")
+                   f"the box still held statically at its place{also}):</p><ul class=\"limits\">" + items + "</ul>")
     return "\n".join(out)
 
 
