@@ -25,14 +25,11 @@ from pathlib import Path
 
 import numpy as np
 
-from liftpin.exceptions import LiftpinError
-from liftpin.problem.splines import trapezoid_weights
 from liftpin.results import task_dict
-from liftpin.solve import predict
 from liftpin.task import LiftTask, load_task, task_from_dict
 from readme_blocks import read_block, tree_commit, write_block
 from sensitivity import EXPERIMENT_N
-from stand_up import bounds_text
+from stand_up import attempt, bounds_text, lift_effort
 
 REPO = Path(__file__).resolve().parents[1]
 # sagittal end angles shown [deg]: 2D joint names; in 3D the right side and the two trunk joints
@@ -57,18 +54,13 @@ def run(name: str, margins: list[float]) -> list[str]:
     for margin in [0.0, *margins]:
         label = "the pipeline (Eq. 9)" if margin == 0 else f"end {margin:g}° inside every range"
         t0 = time.perf_counter()
-        try:
-            sol = predict(_task(name, margin))
-        except LiftpinError as err:  # a variant that cannot be posed or solved is a row, not a crash
-            text = " ".join(str(err).split()).replace("|", "\\|")
-            rows.append(f"| `{name}` | {label} | - | - | - | - | - | - | - | NO: {text} | "
+        sol, trusted, error = attempt(_task(name, margin))
+        if sol is None:
+            rows.append(f"| `{name}` | {label} | - | - | - | - | - | - | - | NO: {error} | "
                         f"{time.perf_counter() - t0:.0f} s |")
             print(rows[-1], flush=True)
             continue
-        trusted = sol.success
-        if not trusted:
-            sol.unseal()
-        lift = sol.lift_time_s * float(trapezoid_weights(sol.node_s) @ sol.node_trajectories["effort"].ravel())
+        lift = lift_effort(sol)
         if margin == 0:
             reference_W = sol.weight_N
         change = "-" if margin == 0 or reference_W is None else f"{100.0 * (sol.weight_N / reference_W - 1.0):+.1f} %"

@@ -56,6 +56,24 @@ def _variant(name: str, motion: dict, solver: dict) -> LiftTask:
     return task_from_dict(data)
 
 
+def attempt(task: LiftTask) -> tuple[object | None, bool, str]:
+    """``predict(task)`` for a table row: (the solution, unsealed when it is not trusted; whether it is trusted;
+    "") or, when the task cannot be posed or solved, (None, False, the error on one line with its pipes escaped)."""
+    try:
+        sol = predict(task)
+    except LiftpinError as err:  # a variant that cannot be posed or solved is a row, not a crash
+        return None, False, " ".join(str(err).split()).replace("|", "\\|")
+    trusted = sol.success
+    if not trusted:
+        sol.unseal()
+    return sol, trusted, ""
+
+
+def lift_effort(sol) -> float:
+    """The lift's effort integral ``T ∫ Σ(τ/(τᵁ−τᴸ))² ds`` [s] over its nodes (the objective's integrand)."""
+    return sol.lift_time_s * float(trapezoid_weights(sol.node_s) @ sol.node_trajectories["effort"].ravel())
+
+
 def bounds_text(entries: list[dict]) -> str:
     """The joints of ``entries`` (a list of ``Solution.range_bounds``) as "joint angle (verdict, room)" text."""
     if not entries:
@@ -79,18 +97,13 @@ def run() -> str:
     for name, variants in VARIANTS.items():
         for label, motion, solver in variants:
             t0 = time.perf_counter()
-            try:
-                sol = predict(_variant(name, motion, solver))
-            except LiftpinError as err:  # a variant that cannot be posed or solved is a row, not a crash
-                text = " ".join(str(err).split()).replace("|", "\\|")
-                rows.append(f"| `{name}` | {label} | - | - | - | - | - | - | NO: {text} | "
+            sol, trusted, error = attempt(_variant(name, motion, solver))
+            if sol is None:
+                rows.append(f"| `{name}` | {label} | - | - | - | - | - | - | NO: {error} | "
                             f"{time.perf_counter() - t0:.0f} s |")
                 print(rows[-1], flush=True)
                 continue
-            trusted = sol.success
-            if not trusted:
-                sol.unseal()
-            lift = sol.lift_time_s * float(trapezoid_weights(sol.node_s) @ sol.node_trajectories["effort"].ravel())
+            lift = lift_effort(sol)
             up = sol.stand_up
             vs = f"{100.0 * (sol.weight_N / EXPERIMENT_N - 1.0):+.1f} %" if name.startswith("subject8") else "-"
             rows.append(f"| `{name}` | {label} | {sol.weight_N:.2f} | {vs} | {sol.lift_time_s:.3f} | "
