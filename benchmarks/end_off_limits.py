@@ -21,30 +21,17 @@ from __future__ import annotations
 import argparse
 import sys
 import time
-from pathlib import Path
 
 import numpy as np
 
-from liftpin.results import task_dict
-from liftpin.task import LiftTask, load_task, task_from_dict
 from readme_blocks import read_block, tree_commit, write_block
 from sensitivity import EXPERIMENT_N
-from stand_up import attempt, bounds_text, lift_effort
+from stand_up import attempt, bounds_text, lift_effort, variant
 
-REPO = Path(__file__).resolve().parents[1]
 # sagittal end angles shown [deg]: 2D joint names; in 3D the right side and the two trunk joints
 ANGLES = {"subject8_2d": ("spine_flexion", "hip_flexion", "knee_flexion", "ankle_dorsiflexion"),
           "subject8_3d": ("lumbar_flexion", "thoracic_flexion", "hip_flexion_r", "knee_flexion_r",
                           "ankle_dorsiflexion_r")}
-
-
-def _task(name: str, margin_deg: float) -> LiftTask:
-    """Pipeline ``name`` with ``motion.end_range_margin_deg = margin_deg`` (progress lines off)."""
-    data = task_dict(load_task(REPO / "pipelines" / f"{name}.toml"))
-    data.pop("source", None)
-    data["motion"]["end_range_margin_deg"] = float(margin_deg)
-    data["solver"]["progress"] = False
-    return task_from_dict(data)
 
 
 def run(name: str, margins: list[float]) -> list[str]:
@@ -54,7 +41,7 @@ def run(name: str, margins: list[float]) -> list[str]:
     for margin in [0.0, *margins]:
         label = "the pipeline (Eq. 9)" if margin == 0 else f"end {margin:g}° inside every range"
         t0 = time.perf_counter()
-        sol, trusted, error = attempt(_task(name, margin))
+        sol, trusted, error = attempt(variant(name, {"end_range_margin_deg": float(margin)}, {}))
         if sol is None:
             rows.append(f"| `{name}` | {label} | - | - | - | - | - | - | - | NO: {error} | "
                         f"{time.perf_counter() - t0:.0f} s |")

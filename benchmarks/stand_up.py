@@ -47,7 +47,8 @@ VARIANTS: dict[str, list[tuple[str, dict, dict]]] = {
 }
 
 
-def _variant(name: str, motion: dict, solver: dict) -> LiftTask:
+def variant(name: str, motion: dict, solver: dict) -> LiftTask:
+    """Pipeline ``name`` with ``motion`` and ``solver`` options replaced (progress lines off)."""
     data = task_dict(load_task(REPO / "pipelines" / f"{name}.toml"))
     data.pop("source", None)
     data["motion"].update(motion)
@@ -97,7 +98,7 @@ def run() -> str:
     for name, variants in VARIANTS.items():
         for label, motion, solver in variants:
             t0 = time.perf_counter()
-            sol, trusted, error = attempt(_variant(name, motion, solver))
+            sol, trusted, error = attempt(variant(name, motion, solver))
             if sol is None:
                 rows.append(f"| `{name}` | {label} | - | - | - | - | - | - | NO: {error} | "
                             f"{time.perf_counter() - t0:.0f} s |")
@@ -115,7 +116,6 @@ def run() -> str:
     return "\n".join(rows)
 
 
-
 def starts() -> str:
     """``subject8_2d`` from six initial guesses (``solver.initial_weights_N`` × ``solver.initial_lift_times_s``,
     :data:`START_WEIGHTS_N` × :data:`START_TIMES_S`), as the pipeline and with a free standing-up time: liftpin's
@@ -125,7 +125,7 @@ def starts() -> str:
     rows = ["| variant | start: W₀ [N], T₀ [s] | W [N] | T [s] | J (one normalisation) | clean | kept: at a range "
             "bound at t = T |", "|---|---|---|---|---|---|---|"]
     for label, motion in (("the pipeline (Eq. 9)", {}), ("+ standing up, free time", {"stand_up": True})):
-        task = _variant("subject8_2d", motion, SIX_STARTS)
+        task = variant("subject8_2d", motion, SIX_STARTS)
         t0 = time.perf_counter()
         sol = predict(task)
         elapsed = time.perf_counter() - t0

@@ -44,16 +44,17 @@ PULL_WEIGHT = 1e-2  # static effort + this x |q - q_predicted|^2 [1/rad^2]: the 
 TRANSLATIONS = ("pelvis_tx", "pelvis_ty", "pelvis_tz")
 
 
-def joints_at_bounds(q: np.ndarray, joints) -> list[dict]:
+def joints_at_bounds(q: np.ndarray, joints, inset_rad: float = 0.0) -> list[dict]:
     """The rotational joints of ``joints`` (skeleton joints with ``name``, ``lower``, ``upper`` [rad]) whose angle
-    in ``q`` [rad, one value per joint, in that order] is within :data:`AT_BOUND_RAD` of a limit: name, which limit
-    ("lower"/"upper"), the angle and the limit [deg]. Translations (a ``prismatic`` joint, or one named in
+    in ``q`` [rad, one value per joint, in that order] is within :data:`AT_BOUND_RAD` of a limit, or, with
+    ``inset_rad`` > 0, of the bound that far inside it (``motion.end_range_margin_deg``): name, which limit
+    ("lower"/"upper"), the angle and the range limit [deg]. Translations (a ``prismatic`` joint, or one named in
     :data:`TRANSLATIONS`) are skipped; the pelvis rotations (``pelvis_tilt`` too) are not."""
     out = []
     for value, joint in zip(q, joints, strict=True):
         if getattr(joint, "kind", "revolute") == "prismatic" or joint.name in TRANSLATIONS:
             continue
-        d_lo, d_hi = abs(value - joint.lower), abs(value - joint.upper)
+        d_lo, d_hi = abs(value - (joint.lower + inset_rad)), abs(value - (joint.upper - inset_rad))
         if min(d_lo, d_hi) <= AT_BOUND_RAD:
             side = "lower" if d_lo < d_hi else "upper"
             out.append({"joint": joint.name, "limit": side, "angle_deg": float(np.degrees(value)),
@@ -196,24 +197,6 @@ class StaticHold:
         return ok, why
 
 
-def joints_at_end_margin(q: np.ndarray, joints, margin_deg: float) -> list[dict]:
-    """The joints of ``joints`` (skeleton joints, as in :func:`joints_at_bounds`, with ``q`` [rad] in the same
-    order) within :data:`AT_BOUND_RAD` of the bound ``margin_deg`` inside their range (``motion.end_range_margin_deg``):
-    as :func:`joints_at_bounds`'s entries (``limit_deg`` the range limit) with ``task_margin_deg``, ``forced`` True,
-    ``room_deg`` None and the reason in ``why``."""
-    m = np.radians(margin_deg)
-    out = []
-    for value, joint in zip(q, joints, strict=True):
-        d_lo, d_hi = abs(value - (joint.lower + m)), abs(value - (joint.upper - m))
-        if min(d_lo, d_hi) <= AT_BOUND_RAD:
-            side = "lower" if d_lo < d_hi else "upper"
-            out.append({"joint": joint.name, "limit": side, "angle_deg": float(np.degrees(value)),
-                        "limit_deg": float(np.degrees(joint.lower if side == "lower" else joint.upper)),
-                        "task_margin_deg": float(margin_deg), "room_deg": None, "forced": True,
-                        "why": f"held by the task {margin_deg:g}° inside its range (motion.end_range_margin_deg)"})
-    return out
-
-
 def range_bounds(prob, x: np.ndarray, margin: float = FORCED_MARGIN_RAD) -> dict[str, list[dict]]:
     """Joints at a range limit at the start (``"start"``) and at the end (``"end"``) of the lift ``x`` of
     ``prob`` (:func:`joints_at_bounds`), each with ``room_deg`` (how far inside that limit a static posture still
@@ -242,9 +225,12 @@ def range_bounds(prob, x: np.ndarray, margin: float = FORCED_MARGIN_RAD) -> dict
             room, why = hold.room(fl.independent.index(name), entry["limit"])
             entry.update(room_deg=float(np.degrees(room)), room_is_lower_bound=not why, forced=bool(room < margin),
                          why=why)
-        if key == "end" and held:
-            found += joints_at_end_margin(q[row][[names.index(n) for n in held]], [joints[n] for n in held],
-                                          end_margin)
+        if key == "end" and held:  # on the margin's narrowed bound: forced by the task, not tested
+            why = f"held by the task {end_margin:g}° inside its range (motion.end_range_margin_deg)"
+            on_margin = joints_at_bounds(q[row][[names.index(n) for n in held]], [joints[n] for n in held],
+                                         np.radians(end_margin))
+            found += [{**e, "task_margin_deg": float(end_margin), "room_deg": None, "forced": True, "why": why}
+                      for e in on_margin]
         out[key] = found
     return out
 
