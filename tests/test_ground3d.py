@@ -111,6 +111,37 @@ def test_3d_trunk_is_as_strong_as_the_2d_spine_at_the_same_thorax_pelvis_angle(r
         np.testing.assert_allclose(2.0 * hip3, hip2, rtol=1e-12)
 
 
+@pytest.mark.parametrize("axis", ["bending", "rotation"])
+def test_3d_trunk_bending_and_rotation_strength_at_the_summed_velocity(rng, axis) -> None:
+    """Trunk lateral bending (Pan et al. 2025) and rotation (Stockdale 2011) strength are measured with the pelvis
+    fixed, for the thorax moving relative to the pelvis: the lumbar and the thoracic joint about that axis both get
+    the limits of the whole trunk's angle and velocity, so the limits do not depend on how the motion is split
+    between them (and differ from those at the joint's own, smaller velocity)."""
+    _, f3 = _flavours()
+    z3 = ca.SX.sym("z3", f3.nz_variables)
+    n3 = f3.quantities(z3)
+    trunk = (f"lumbar_{axis}", f"thoracic_{axis}")
+    lim3 = ca.Function("l3", [z3], f3.params.bind([ca.vertcat(n3.tau_upper[d], n3.tau_lower[d]) for d in trunk]))
+    i3 = {name: k for k, name in enumerate(f3.independent)}
+    rows = [i3[d] for d in trunk]
+
+    def limits(angles, rates):
+        q3, v3 = np.zeros(f3.n), np.zeros(f3.n)
+        q3[rows], v3[rows] = angles, rates
+        out = lim3(np.concatenate([q3, v3, np.zeros(f3.n), np.zeros(6), [0.0, 0.0, 1.0, 1.0]]))  # T = 1 s
+        return [np.array(x).ravel() for x in out]
+
+    for _ in range(4):
+        angle, rate = rng.uniform(-0.15, 0.15), rng.choice([-1.0, 1.0]) * rng.uniform(0.5, 3.0)
+        share = rng.uniform(0.1, 0.9)  # the lumbar joint's share of the motion
+        whole = limits([angle, 0.0], [rate, 0.0])[0]  # all of it in the lumbar joint
+        lumbar, thoracic = limits([share * angle, (1 - share) * angle], [share * rate, (1 - share) * rate])
+        np.testing.assert_allclose(lumbar, whole, rtol=1e-12)
+        np.testing.assert_allclose(thoracic, whole, rtol=1e-12)
+        own = limits([0.0, 0.0], [share * rate, 0.0])[0]  # the lumbar joint's own velocity alone: stronger
+        assert not np.allclose(own, whole, rtol=1e-3)
+
+
 def test_hands_hold_the_box_in_balance_with_the_smallest_equal_couples(rng) -> None:
     """Each hand's force acts at its grip; with the couples the box adds, the hands hold the box in force and moment
     balance about its centre (the same total wrench as the whole load at the centre), the two couples are equal (the

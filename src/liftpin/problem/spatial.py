@@ -48,12 +48,14 @@ class Spatial(Flavour):
                                "(a different stance is not modelled yet)",
     }
 
-    # The trunk strength data (Pan et al. 2025, seated with the pelvis fixed; Millard's lumbar shape, whose lumbar
-    # joint joins pelvis and thorax) are measured against the flexion of the thorax relative to the pelvis: the 2D
-    # spine joint, which this model splits into a lumbar and a thoracic joint. Both joints' sagittal strength is
-    # therefore evaluated at their summed flexion angle and velocity, as the 2D spine's at the same posture.
-    strength_angle_of = {"lumbar_flexion": ("lumbar_flexion", "thoracic_flexion"),
-                         "thoracic_flexion": ("lumbar_flexion", "thoracic_flexion")}
+    # The trunk strength data (flexion/extension and lateral bending: Pan et al. 2025, seated with the pelvis fixed;
+    # Millard's lumbar shape, whose lumbar joint joins pelvis and thorax; rotation: Stockdale 2011, pelvis fixed)
+    # are measured for the thorax moving relative to the pelvis: the 2D spine joint, which this model splits into
+    # a lumbar and a thoracic joint about each axis. Both joints' strength about an axis is therefore evaluated at
+    # their summed angle and velocity about it (flexion: as the 2D spine's at the same posture; bending and
+    # rotation, isometric peaks with a Hill curve: at the summed velocity).
+    strength_angle_of = {f"{level}_{axis}": (f"lumbar_{axis}", f"thoracic_{axis}")
+                         for axis in ("flexion", "bending", "rotation") for level in ("lumbar", "thoracic")}
 
     descriptions = {"back_muscle_model": (
         "single equivalent erector spinae muscle parallel to the trunk axis with a 0.05 m moment arm; compression = "

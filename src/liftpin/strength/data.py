@@ -178,7 +178,8 @@ def _millard(name: str, value: float, at_deg: float | None, cv: float, source: s
 
 
 # Population values, each with the angle where it was measured (liftpin's joint angle; in 3D lumbar and thoracic
-# flexion are both evaluated at their summed angle and velocity, ``Spatial.strength_angle_of``) and its spread.
+# flexion are both evaluated at their summed angle and velocity, ``Spatial.strength_angle_of``, as are their
+# bending and rotation) and its spread.
 # - Lumbar: Pan et al. (2025) Eur J Med Res 30:471, isometric from neutral (0 deg), seated, pelvis fixed,
 #   medians of 61 men (73.4 kg) and 61 women, 20-35 y: extension 118.1 / 88.1, flexion 87.3 / 56.9 N·m
 #   (VERIFIED-CODE, secondary: auto-rpg joint-torques.ts; research note §7.4). The pelvis strap isolates the
