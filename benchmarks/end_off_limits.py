@@ -5,15 +5,18 @@ table) end with joints on a range limit at t = T, the objective's choice by lift
 (``liftpin.static_ends``: a static posture holds the box there with the joint well inside its limit). This script
 measures what the dynamic optimum loses when the task keeps the end off every limit: it solves the pipeline, then
 the same task with ``motion.end_range_margin_deg`` (every rotational spline joint at least that far inside its range
-at t = T). Each row: the weight, its change against the pipeline and against the experiment (233.73 N), the lift
+at t = T), and with the first margin once for each group of :data:`GROUPS` alone
+(``motion.end_range_margin_joints``: which of the limits the pipeline ends on does the maximum weight need?).
+Each row: the weight, its change against the pipeline and against the experiment (233.73 N), the lift
 time, the lift's effort integral (``∫ Σ(τ/(τᵁ−τᴸ))² dt`` [s], the objective's integrand), the end angles of the
 sagittal joints, the joints at a range bound or on the margin at t = T, whether the result is trusted, and the
 time. Eq. 9's objective value is not compared: every solve normalises it by its own single-objective optima. No
 parameter is fitted to the experiment.
 
 Run: ``python benchmarks/end_off_limits.py [--3d] [--margins 5 10] [--no-readme]`` (2D about 30 s a solve here;
-``--3d`` adds the 3D pipeline and its first margin, about 15 min a solve). Prints a markdown table and rewrites the
-README between ``<!-- end_limits:start -->`` and ``<!-- end_limits:end -->`` (refuses when the markers are missing).
+``--3d`` adds the 3D pipeline, its first margin and its groups, about 15 min a solve). Prints a markdown table and
+rewrites the README between ``<!-- end_limits:start -->`` and ``<!-- end_limits:end -->`` (refuses when the markers
+are missing).
 """
 
 from __future__ import annotations
@@ -24,7 +27,7 @@ import time
 
 import numpy as np
 
-from readme_blocks import read_block, tree_commit, write_block
+from readme_blocks import machine, read_block, tree_commit, write_block
 from sensitivity import EXPERIMENT_N
 from stand_up import attempt, bounds_text, lift_effort, variant
 
@@ -33,15 +36,25 @@ ANGLES = {"subject8_2d": ("spine_flexion", "hip_flexion", "knee_flexion", "ankle
           "subject8_3d": ("lumbar_flexion", "thoracic_flexion", "hip_flexion_r", "knee_flexion_r",
                           "ankle_dorsiflexion_r")}
 
+# the joints held alone (with the first margin), each group one row: the limits each pipeline ends on, a joint
+# and its mirror image together in 3D (the task's left-right symmetry), lumbar and thoracic flexion together (the
+# trunk's flexion, the 2D spine)
+GROUPS = {"subject8_2d": (("spine_flexion",), ("knee_flexion",)),
+          "subject8_3d": (("lumbar_flexion", "thoracic_flexion"), ("forearm_pronation_l", "forearm_pronation_r"))}
+
 
 def run(name: str, margins: list[float]) -> list[str]:
-    """The rows of pipeline ``name``: the pipeline (margin 0), then one solve per margin [deg]."""
+    """The rows of pipeline ``name``: the pipeline (margin 0), one solve per margin [deg] (every joint held), then
+    one per group of :data:`GROUPS` with the first margin (only that group held)."""
     rows: list[str] = []
     reference_W = None
-    for margin in [0.0, *margins]:
-        label = "the pipeline (Eq. 9)" if margin == 0 else f"end {margin:g}° inside every range"
+    cases = [(0.0, ()), *((m, ()) for m in margins), *((margins[0], g) for g in GROUPS[name])]
+    for margin, group in cases:
+        held = ", ".join(group) + " only" if group else "every range"
+        label = "the pipeline (Eq. 9)" if margin == 0 else f"end {margin:g}° inside {held}"
         t0 = time.perf_counter()
-        sol, trusted, error = attempt(variant(name, {"end_range_margin_deg": float(margin)}, {}))
+        motion = {"end_range_margin_deg": float(margin), "end_range_margin_joints": list(group)}
+        sol, trusted, error = attempt(variant(name, motion, {}))
         if sol is None:
             rows.append(f"| `{name}` | {label} | - | - | - | - | - | - | - | NO: {error} | "
                         f"{time.perf_counter() - t0:.0f} s |")
@@ -64,7 +77,7 @@ def run(name: str, margins: list[float]) -> list[str]:
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--3d", dest="spatial", action="store_true",
-                        help="also subject8_3d with the first margin (about 15 min a solve)")
+                        help="also subject8_3d with the first margin and its groups (about 15 min a solve)")
     parser.add_argument("--margins", type=float, nargs="+", default=[5.0, 10.0],
                         help="motion.end_range_margin_deg values [deg] (default 5 10)")
     parser.add_argument("--no-readme", action="store_true", help="print only; leave README.md alone")
@@ -81,7 +94,8 @@ def main() -> int:
     if args.spatial:
         rows += run("subject8_3d", args.margins[:1])
     body = (f"Generated by `python benchmarks/end_off_limits.py{' --3d' if args.spatial else ''}` at commit {commit} "
-            "(this 2-core machine; each pipeline, then the same task with `motion.end_range_margin_deg`; \"room\": "
+            f"({machine()}; each pipeline, then the same task with `motion.end_range_margin_deg`, on every "
+            "joint and on the named ones alone, `motion.end_range_margin_joints`; \"room\": "
             "how far inside its limit a static posture still holds the box, `liftpin.static_ends`):\n\n"
             + "\n".join(rows))
     print(body)

@@ -309,3 +309,71 @@ def test_a_lift_with_an_end_margin_ends_inside_every_range_and_says_the_task_hel
     assert end and all(e["task_margin_deg"] == 5.0 and e["forced"] is True for e in end), end
     texts = range_bound_texts({"joints_at_range_bounds": sol.range_bounds})["end"]
     assert all("5° inside its" in t and "forced by the task (motion.end_range_margin_deg)" in t for t in texts)
+
+
+# --- motion.end_range_margin_joints ------------------------------------------------------------------------------
+@pytest.mark.parametrize(("model", "named", "margin"), [
+    ("sagittal10", ["spine_flexion"], 7.0),
+    ("sagittal10", ["knee_flexion", "spine_flexion"], 7.0),
+    ("full40", ["thoracic_flexion", "lumbar_flexion"], 8.0),  # thoracic flexion spans 20.2°
+    # thoracic bending (20°) is not held, so the margin may exceed 10°: half the lumbar flexion range is 34°
+    ("full40", ["lumbar_flexion"], 12.0),
+])
+def test_end_range_margin_joints_narrow_only_the_joints_named(model: str, named: list[str], margin: float) -> None:
+    """With ``end_range_margin_joints`` only the joints named (in the flavour's order, whatever the order given)
+    have the end posture's control points narrowed; every other bound is the task's without the margin."""
+    data = small_2d_lift("m") if model == "sagittal10" else small_3d_lift("m")
+    subject = load_subject("subject8")
+    base = LiftProblem(task_from_dict(data), subject)
+    prob = LiftProblem(task_from_dict(_with_margin(data, margin, end_range_margin_joints=named)), subject)
+    held = prob.end_margin_joints()
+    assert held == [n for n in prob.flavour.independent if n in named]
+    (lb0, ub0), (lb, ub) = base.bounds(), prob.bounds()
+    lay, m = prob.layout, np.radians(margin)
+    changed = np.zeros(lay.nx, dtype=bool)
+    for name in held:
+        j = prob.flavour.independent.index(name)
+        for k in [lay.p_index(i, j) for i in (lay.n_ctrl - 3, lay.n_ctrl - 2, lay.n_ctrl - 1)]:
+            assert lb[k] == pytest.approx(lb0[k] + m) and ub[k] == pytest.approx(ub0[k] - m), name
+            changed[k] = True
+    assert changed.sum() == 3 * len(named)
+    np.testing.assert_array_equal(lb[~changed], lb0[~changed])
+    np.testing.assert_array_equal(ub[~changed], ub0[~changed])
+
+
+@pytest.mark.parametrize(("model", "margin", "named", "words"), [
+    ("sagittal10", 5.0, ["lumbar_flexion"], ["motion.end_range_margin_joints", "lumbar_flexion", "spine_flexion"]),
+    ("full40", 5.0, ["pelvis_tx"], ["motion.end_range_margin_joints", "pelvis_tx", "pelvis_tilt"]),
+    ("sagittal10", 5.0, ["pelvis_tilt"], ["motion.end_range_margin_joints", "pelvis_tilt"]),  # eliminated in 2D
+    ("sagittal10", 0.0, ["spine_flexion"], ["end_range_margin_joints", "end_range_margin_deg > 0"]),
+    ("sagittal10", 5.0, ["spine_flexion", "spine_flexion"], ["end_range_margin_joints", "without repeats"]),
+    ("full40", 10.0, ["thoracic_bending", "lumbar_flexion"], ["end_range_margin_deg", "thoracic_bending (20°)"]),
+])
+def test_end_range_margin_joints_that_cannot_be_held_are_refused_by_name(model, margin, named, words) -> None:
+    """A name that is not a revolute spline joint of the flavour is refused with the names allowed; the list needs
+    a margin, has no repeats, and the narrowest-range rule applies to the joints named."""
+    data = small_2d_lift("m") if model == "sagittal10" else small_3d_lift("m")
+    with pytest.raises(LiftpinError) as err:
+        LiftProblem(task_from_dict(_with_margin(data, margin, end_range_margin_joints=named)),
+                    load_subject("subject8")).bounds()
+    for word in words:
+        assert word in str(err.value), str(err.value)
+
+
+def test_a_margin_on_the_spine_alone_holds_the_spine_and_tests_the_rest() -> None:
+    """The coarse 2D table lift with a 5° end margin on the spine alone: the spine ends at least 5° inside its
+    range and is reported forced by the task; every other joint at a range limit at t = T is tested as without
+    the margin (it carries a verdict, not the task's margin)."""
+    task = task_from_dict(_with_margin(_fixed_150N("spine"), 5.0, end_range_margin_joints=["spine_flexion"]))
+    sol = predict(task)
+    assert sol.success, sol.reason()
+    prob = LiftProblem(task, load_subject("subject8"))
+    joints = {j.name: j for j in prob.loaded.skeleton.joints}
+    spine = sol.sample(np.array([1.0]))["q"][0][sol.joint_names.index("spine_flexion")]
+    assert spine <= joints["spine_flexion"].upper - np.radians(5.0) + 1e-7
+    end = sol.range_bounds["end"]
+    margin = [e for e in end if e.get("task_margin_deg") is not None]
+    assert [e["joint"] for e in margin] in ([], ["spine_flexion"])
+    for e in end:
+        if e.get("task_margin_deg") is None:
+            assert e["joint"] != "spine_flexion" and e["forced"] is not None and e["room_deg"] is not None, e

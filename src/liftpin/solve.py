@@ -153,19 +153,23 @@ def predict_posture(prob: LiftProblem, s: float, weight_N: float) -> np.ndarray:
                 best = trial if solver.stats()["success"] else None
             if best is None:
                 margin = task.motion.end_range_margin_deg if s == 1.0 else 0.0
-                raise LiftpinError(_posture_failure(loc, weight_N, s, diagnosis, margin))
+                raise LiftpinError(_posture_failure(loc, weight_N, s, diagnosis, margin,
+                                                    task.motion.end_range_margin_joints))
     return np.array(best["x"]).ravel()
 
 
-def _posture_failure(loc, weight_N: float, s: float, diagnosis, margin_deg: float = 0.0) -> str:  # noqa: N803
+def _posture_failure(loc, weight_N: float, s: float, diagnosis, margin_deg: float = 0.0,  # noqa: N803
+                     joints: tuple[str, ...] = ()) -> str:
     """Why no static posture holds the box (:class:`liftpin.problem.diagnosis.Diagnosis`): out of reach on
     kinematics alone, with the distance; or, within reach, the constraint groups that bind (strength of which
     joint, balance, toe strength, clearance) with their amounts at the minimum-violation posture. At the end,
-    ``margin_deg`` > 0 (``motion.end_range_margin_deg``) is named: the ranges there are narrowed by it."""
+    ``margin_deg`` > 0 (``motion.end_range_margin_deg``) is named, with the ``joints`` it holds
+    (``motion.end_range_margin_joints``; empty: every joint): their ranges there are narrowed by it."""
     where = (f"the box at x = {loc.box_x_m} m, bottom z = {loc.box_bottom_z_m} m with W = {weight_N:.4g} N "
              f"({weight_N / 9.81:.1f} kg) at the {'start' if s == 0.0 else 'end'} of the lift")
     if margin_deg > 0:
-        where += (f", with every joint held motion.end_range_margin_deg = {margin_deg:g}° inside its range (the "
+        named, ranges = (", ".join(joints), "their ranges") if joints else ("every joint", "its range")
+        where += (f", with {named} held motion.end_range_margin_deg = {margin_deg:g}° inside {ranges} (the "
                   "task's end margin)")
     return diagnosis.message(where)
 

@@ -135,7 +135,10 @@ class Motion:
     set-down"), which the joints it holds report as forced by the task. 0 (default): the ranges themselves. It
     must be less than half the narrowest of those ranges (44.1° in sagittal10, 10° in full40, whose thoracic
     bending spans 20°); an angle of ``end_posture_rad`` must respect it, and the least-static-effort end
-    (``end_posture``) is sought within it."""
+    (``end_posture``) is sought within it. ``end_range_margin_joints`` (joint names; default empty: all of them)
+    holds only the joints named (e.g. ``["spine_flexion"]``: the spine off its limit at the set-down, every other
+    joint free to its range); each must be a joint the margin can hold, the narrowest-range rule applies to the
+    joints named, and it needs ``end_range_margin_deg`` > 0."""
 
     lift_time_s: number(0.1, 10.0) | None = None
     lift_time_bounds_s: pair(0.1, 10.0) = (0.5, 3.0)
@@ -147,6 +150,7 @@ class Motion:
     end_posture: Literal["free", "least_static_effort"] = "free"
     stand_up: bool = False
     end_range_margin_deg: number(0.0, 45.0) = 0.0
+    end_range_margin_joints: Names = ()
     stand_up_time_s: number(0.1, 10.0) | None = None
     stand_up_time_bounds_s: pair(0.1, 10.0) = STAND_UP_TIME_BOUNDS_S
 
@@ -162,6 +166,13 @@ class Motion:
         if self.stand_up_time_s is not None and not lo <= self.stand_up_time_s <= hi:
             raise InvalidFieldError("stand_up_time_s", self.stand_up_time_s,
                                     f"a number in stand_up_time_bounds_s = [{lo}, {hi}] s")
+        if self.end_range_margin_joints and self.end_range_margin_deg <= 0:
+            raise InvalidFieldError("end_range_margin_joints", list(self.end_range_margin_joints),
+                                    "no value without end_range_margin_deg > 0 (there is no end margin to hold "
+                                    "them by)")
+        if len(set(self.end_range_margin_joints)) != len(self.end_range_margin_joints):
+            raise InvalidFieldError("end_range_margin_joints", list(self.end_range_margin_joints),
+                                    "joint names without repeats")
         check_order("weight_bounds_N", self.weight_bounds_N, "N")
         lo, hi = self.lift_time_bounds_s
         if self.lift_time_s is not None and not lo <= self.lift_time_s <= hi:

@@ -505,10 +505,18 @@ class LiftProblem:
         return hold * o_end / x[self.layout.t_index]
 
     def end_margin_joints(self) -> list[str]:
-        """The joints that ``motion.end_range_margin_deg`` holds inside their ranges at t = T: the revolute
-        independent joints (not the pelvis translations)."""
+        """The joints that ``motion.end_range_margin_deg`` holds inside their ranges at t = T: those named by
+        ``motion.end_range_margin_joints`` (in the flavour's order), or, when it is empty, every revolute
+        independent joint (not the pelvis translations). A name that is not such a joint is refused, with the
+        names allowed."""
         joints = {j.name: j for j in self.loaded.skeleton.joints}
-        return [n for n in self.flavour.independent if joints[n].kind == "revolute"]
+        allowed = [n for n in self.flavour.independent if joints[n].kind == "revolute"]
+        named = self.task.motion.end_range_margin_joints
+        for name in named:
+            if name not in allowed:
+                raise UnknownNameError(f"joint of {self.name} in motion.end_range_margin_joints (a revolute "
+                                       "spline joint)", name, allowed)
+        return [n for n in allowed if n in named] if named else allowed
 
     def _end_range_margin(self, lbx: np.ndarray, ubx: np.ndarray, joints: dict) -> None:
         """Narrow the bounds of the posture at t = T (the last control point) by ``motion.end_range_margin_deg``
