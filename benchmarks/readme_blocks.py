@@ -31,17 +31,10 @@ def machine() -> str:
     """The CPU model and core count of this machine, for a block's header ("AMD EPYC, 2 cores"): results differ
     between machines at the level of local optima (README, "Reproducibility across machines")."""
     import os
-    import platform
 
-    model = platform.processor() or platform.machine()
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                model = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
-    return f"{model}, {os.cpu_count()} cores"
+    from liftpin.provenance import cpu_model
+
+    return f"{cpu_model()}, {os.cpu_count()} cores"
 
 
 def markers(name: str) -> tuple[str, str]:

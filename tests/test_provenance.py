@@ -53,3 +53,48 @@ def test_a_code_change_changes_the_sweep_key(tmp_path, monkeypatch) -> None:
     assert load_population(path).key == key  # the same code and file: the same key (a sweep can resume)
     monkeypatch.setattr(popmod, "code_digest", lambda: "0" * 16)
     assert load_population(path).key != key  # another liftpin: another sweep, refused by the results store
+
+
+KERNELS = """
+import json
+import casadi as ca
+from liftpin.provenance import provenance
+x = ca.SX.sym("x")
+ca.nlpsol("s", "ipopt", {"x": x, "f": (x - 1) ** 2}, {"ipopt.print_level": 0, "print_time": False,
+                                                      "ipopt.sb": "yes"})(x0=0)  # loads MUMPS and its BLAS
+print(json.dumps(provenance()))
+"""
+
+
+def _provenance_in_fresh_process(coretype: str | None) -> dict:
+    import json
+    import os
+    import subprocess
+    import sys
+
+    env = {k: v for k, v in os.environ.items() if k != "OPENBLAS_CORETYPE"}
+    if coretype:
+        env["OPENBLAS_CORETYPE"] = coretype
+    run = subprocess.run([sys.executable, "-c", KERNELS], check=True, env=env, capture_output=True, text=True)
+    return json.loads(run.stdout.strip().splitlines()[-1])
+
+
+def test_provenance_records_the_blas_kernels_that_ran() -> None:
+    """result.json's provenance names the CPU and the kernel of every OpenBLAS loaded (NumPy's, SciPy's, and
+    casadi's, which MUMPS uses): the floating-point order that decides which local optimum a solve reaches. The
+    record follows the kernel actually loaded: asking OpenBLAS for another (``OPENBLAS_CORETYPE``) changes
+    NumPy's entry and leaves casadi's (built for one kernel)."""
+    import platform
+
+    import pytest
+
+    if platform.system() != "Linux" or platform.machine() != "x86_64":
+        pytest.skip("the kernel names checked are x86_64 OpenBLAS's")
+    default = _provenance_in_fresh_process(None)
+    assert default["cpu"] and isinstance(default["blas_kernels"], dict)
+    numpy_lib = next(n for n in default["blas_kernels"] if "openblas64" in n)
+    casadi_lib = next(n for n in default["blas_kernels"] if "casadi" in n)
+    asked = "Nehalem" if default["blas_kernels"][numpy_lib].lower() in ("katmai", "prescott") else "Prescott"
+    other = _provenance_in_fresh_process(asked)
+    assert other["blas_kernels"][numpy_lib] != default["blas_kernels"][numpy_lib], (default, other)
+    assert other["blas_kernels"][casadi_lib] == default["blas_kernels"][casadi_lib]

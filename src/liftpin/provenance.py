@@ -58,8 +58,47 @@ def library_versions() -> dict[str, str]:
             "numpy": numpy.__version__}
 
 
+def cpu_model() -> str:
+    """The CPU's model name (Linux ``/proc/cpuinfo``; elsewhere what :mod:`platform` says)."""
+    try:
+        for line in Path("/proc/cpuinfo").read_text(encoding="utf-8").splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or platform.machine()
+
+
+def blas_kernels() -> dict[str, str]:
+    """The kernel each OpenBLAS library loaded in this process runs, by file name: NumPy's and SciPy's choose it
+    by CPU at load time (or as ``OPENBLAS_CORETYPE`` says), casadi's (which MUMPS uses) is built for one. The same
+    tree and wheels give different optima on machines whose kernels differ, since the floating-point sums
+    differ (README, "Reproducibility across machines")."""
+    import ctypes
+
+    from threadpoolctl import threadpool_info
+
+    out = {Path(lib["filepath"]).name: str(lib.get("architecture")) for lib in threadpool_info()
+           if lib.get("internal_api") == "openblas"}
+    try:
+        with open("/proc/self/maps", encoding="utf-8") as maps:
+            mapped = {line.split(maxsplit=5)[5].strip() for line in maps
+                      if "libcasadi-tp-openblas" in line and len(line.split(maxsplit=5)) == 6}
+    except OSError:  # not Linux
+        mapped = set()
+    for path in sorted(mapped):
+        try:
+            name = ctypes.CDLL(path).openblas_get_corename
+        except (OSError, AttributeError):
+            continue
+        name.restype = ctypes.c_char_p
+        out[Path(path).name] = name().decode()
+    return out
+
+
 def provenance() -> dict[str, object]:
-    """The ``provenance`` entry of ``result.json``: library versions, the code digest, Python and the
-    machine (architecture and core count)."""
+    """The ``provenance`` entry of ``result.json``: library versions, the code digest, Python, the machine
+    (architecture, CPU model, core count) and the OpenBLAS kernels loaded (:func:`blas_kernels`)."""
     return {**library_versions(), "code_sha256": code_digest(), "python": platform.python_version(),
-            "machine": platform.machine(), "cores": os.cpu_count()}
+            "machine": platform.machine(), "cpu": cpu_model(), "cores": os.cpu_count(),
+            "blas_kernels": blas_kernels()}
