@@ -21,6 +21,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import signal
 import subprocess
 import sys
 import time
@@ -56,8 +57,12 @@ def solve(kernel: str) -> dict:
     run = subprocess.run([sys.executable, "-c", CHILD, str(REPO / "pipelines" / f"{PIPELINE}.toml")], env=env,
                          capture_output=True, text=True, cwd=REPO)
     out = {"time_s": time.perf_counter() - t0}
+    if run.returncode < 0:  # killed by a signal: SIGILL when the CPU lacks the kernel's instructions
+        name = signal.Signals(-run.returncode).name
+        why = ": this CPU lacks the kernel's instructions" if name == "SIGILL" else ""
+        return {**out, "error": f"did not run ({name}{why})"}
     if run.returncode != 0:
-        tail = (run.stderr.strip().splitlines() or [f"exit status {run.returncode}"])[-1]
+        tail = (run.stderr.strip().splitlines() or [""])[-1]
         return {**out, "error": f"did not run (exit status {run.returncode}: {tail[:120]})"}
     return {**out, **json.loads(run.stdout.strip().splitlines()[-1])}
 
