@@ -377,3 +377,28 @@ def test_a_margin_on_the_spine_alone_holds_the_spine_and_tests_the_rest() -> Non
     for e in end:
         if e.get("task_margin_deg") is None:
             assert e["joint"] != "spine_flexion" and e["forced"] is not None and e["room_deg"] is not None, e
+
+
+def test_the_3d_guess_task_carries_the_joint_options_in_sagittal_names() -> None:
+    """A full40 task names full40 joints; its initial guess solves the sagittal10 task, which must get them in
+    sagittal10's names (before, ``end_range_margin_joints`` or a fixed posture with full40 names was refused
+    there, so the 3D task could not start): the end margin on lumbar + thoracic flexion holds the 2D spine,
+    both hips' fixed angles give the 2D hip their mean, lumbar + thoracic flexion the spine their sum, and a
+    joint with no sagittal counterpart (the wrist, the forearms) is left out; the 2D problem then poses."""
+    from liftpin.solve import sagittal_guess_task
+
+    data = small_3d_lift("g")
+    data["motion"] = {**data["motion"], "end_range_margin_deg": 5.0,
+                      "end_range_margin_joints": ["lumbar_flexion", "thoracic_flexion", "forearm_pronation_r",
+                                                  "forearm_pronation_l"],
+                      "start_posture_rad": {"hip_flexion_r": 1.0, "hip_flexion_l": 1.2, "lumbar_flexion": 0.5,
+                                            "thoracic_flexion": 0.1, "wrist_flexion_r": 0.1}}
+    subject = load_subject("subject8")
+    task2 = sagittal_guess_task(task_from_dict(data), subject)
+    assert task2.study.model == "sagittal10"
+    assert task2.motion.end_range_margin_joints == ("spine_flexion",) and task2.motion.end_range_margin_deg == 5.0
+    assert task2.motion.start_posture_rad == pytest.approx({"spine_flexion": 0.6, "hip_flexion": 1.1})
+    LiftProblem(task2, subject).bounds()  # poses: every name is sagittal10's
+    data["motion"]["end_range_margin_joints"] = ["forearm_pronation_r", "forearm_pronation_l"]
+    task2 = sagittal_guess_task(task_from_dict(data), subject)
+    assert task2.motion.end_range_margin_joints == () and task2.motion.end_range_margin_deg == 0.0

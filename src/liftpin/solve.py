@@ -199,15 +199,59 @@ def _initial_guess_sagittal(prob: LiftProblem, weight_N: float, duration: float)
     return x0
 
 
+def _sagittal_name(name: str) -> str:
+    """The sagittal10 joint a full40 joint maps to: lumbar and thoracic flexion to the spine, a side's joint to
+    the paired one (``hip_flexion_r`` to ``hip_flexion``); other names are returned unchanged."""
+    return "spine_flexion" if name in ("lumbar_flexion", "thoracic_flexion") else name.removesuffix(
+        "_r").removesuffix("_l")
+
+
+def sagittal_guess_task(task: LiftTask, subject: Subject) -> LiftTask:
+    """The sagittal10 task whose prediction is the 3D initial guess: the same task, node-only, without the 3D
+    experiment's ground reactions, and with the joint-name options in sagittal10's names. Fixed postures
+    (``start_posture_rad``, ``end_posture_rad``): a side's angle goes to the paired joint (the mean when both sides
+    are fixed), lumbar + thoracic flexion to the spine when both are fixed; ``end_range_margin_joints``: the
+    sagittal joints they map to (no margin when none does). A name with no sagittal counterpart is left out: the
+    guess is a starting point, and the 3D problem holds the task as written."""
+    base = dataclasses.replace(task, study=dataclasses.replace(task.study, model="sagittal10"),
+                               solver=dataclasses.replace(task.solver, progress=False, refine=False),
+                               experiment=dataclasses.replace(task.experiment, grf=None),
+                               motion=dataclasses.replace(task.motion, start_posture_rad={}, end_posture_rad={},
+                                                          end_range_margin_joints=()))
+    mo = task.motion
+    if not (mo.start_posture_rad or mo.end_posture_rad or mo.end_range_margin_joints):
+        return base
+    sagittal = LiftProblem(base, subject)
+    independent = sagittal.flavour.independent
+
+    def posture(angles: dict[str, float]) -> dict[str, float]:
+        out: dict[str, float] = {}
+        if "lumbar_flexion" in angles and "thoracic_flexion" in angles:
+            out["spine_flexion"] = angles["lumbar_flexion"] + angles["thoracic_flexion"]
+        sides: dict[str, list[float]] = {}
+        for name, angle in angles.items():
+            if name in ("lumbar_flexion", "thoracic_flexion"):
+                continue
+            sides.setdefault(_sagittal_name(name), []).append(angle)
+        out.update({n: float(np.mean(v)) for n, v in sides.items() if n in independent and n not in out})
+        return out
+
+    held = sagittal.end_margin_joints() if mo.end_range_margin_deg > 0 else []
+    named = {_sagittal_name(n) for n in mo.end_range_margin_joints}
+    margin_joints = tuple(n for n in held if n in named)
+    motion = dataclasses.replace(
+        base.motion, start_posture_rad=posture(mo.start_posture_rad), end_posture_rad=posture(mo.end_posture_rad),
+        end_range_margin_joints=margin_joints,
+        end_range_margin_deg=mo.end_range_margin_deg if margin_joints or not mo.end_range_margin_joints else 0.0)
+    return dataclasses.replace(base, motion=motion)
+
+
 def _initial_guess_spatial(prob: LiftProblem, progress: bool) -> np.ndarray:
     """The sagittal10 prediction of the same task (node-only), its sagittal angles on both sides (the 2D spine
     angle to the lumbar joint), shoulders abducted, an even split of the ground reaction. The 2D prediction
     solves the same task (its starts, and its standing-up phase with ``motion.stand_up``); only its lift is
     carried over, and :func:`initial_guess` fills the standing-up phase."""
-    task = prob.task
-    task2 = dataclasses.replace(task, study=dataclasses.replace(task.study, model="sagittal10"),
-                                solver=dataclasses.replace(task.solver, progress=False, refine=False),
-                                experiment=dataclasses.replace(task.experiment, grf=None))
+    task2 = sagittal_guess_task(prob.task, prob.subject)
     sol2 = predict(task2, prob.subject, progress=False)
     if not sol2.success:
         raise LiftpinError("the 2D prediction used as the 3D initial guess did not converge: " + sol2.reason())
