@@ -6,11 +6,10 @@ liftpin's own linear algebra runs on them (the initial guess's spline fit, ``np.
 products). casadi's OpenBLAS, which MUMPS uses inside IPOPT, is built for one kernel and does not follow. This
 script solves the ``subject8_2d`` pipeline once per kernel, each in a fresh process with that
 ``OPENBLAS_CORETYPE`` (the first with none: the machine's own choice), and tabulates the weight, lift time,
-the joints at a range bound at t = T, whether the result is trusted, the IPOPT iterations and the kernels
-the process recorded
-(``result.json``-style provenance, :func:`liftpin.provenance.blas_kernels`). A kernel this CPU cannot run
-(e.g. ``SkylakeX`` without AVX-512) is a row that says so. Nothing is fitted; the table measures how far apart
-the local optima that round-off alone reaches are.
+the joints at a range bound at t = T, whether the result is trusted, the IPOPT iterations and the kernels the
+process recorded (``result.json``-style provenance, :func:`liftpin.provenance.blas_kernels`). A kernel this CPU
+cannot run (e.g. ``SkylakeX`` without AVX-512) is a row that says so. Nothing is fitted; the table measures how
+far apart the local optima are that round-off alone reaches.
 
 Run: ``python benchmarks/blas_kernels.py [--kernels K ...] [--no-readme]`` (about 30 s a kernel here). Prints a
 markdown table and rewrites the README between ``<!-- blas_kernels:start -->`` and ``<!-- blas_kernels:end -->``
