@@ -402,3 +402,17 @@ def test_the_3d_guess_task_carries_the_joint_options_in_sagittal_names() -> None
     data["motion"]["end_range_margin_joints"] = ["forearm_pronation_r", "forearm_pronation_l"]
     task2 = sagittal_guess_task(task_from_dict(data), subject)
     assert task2.motion.end_range_margin_joints == () and task2.motion.end_range_margin_deg == 0.0
+
+
+@pytest.mark.slow
+def test_a_3d_task_with_fixed_side_postures_solves() -> None:
+    """End to end (about 25 s here): a full40 task that fixes both hips' start angle (full40 names) gets its 2D
+    initial guess and converges with the hips at that angle (it failed with "unknown joint of sagittal10")."""
+    data = small_3d_lift("g")
+    data["motion"] = {**data["motion"], "start_posture_rad": {"hip_flexion_r": 1.9, "hip_flexion_l": 1.9}}
+    data["solver"] = {**data.get("solver", {}), "progress": False}
+    sol = predict(task_from_dict(data))
+    assert sol.success, sol.reason()
+    q0 = sol.sample(np.array([0.0]))["q"][0]
+    for name in ("hip_flexion_r", "hip_flexion_l"):
+        assert q0[sol.joint_names.index(name)] == pytest.approx(1.9, abs=1e-9)

@@ -111,13 +111,17 @@ def test_start_contact_exit_code_through_the_cli(tmp_path, capsys) -> None:
 def test_a_person_who_cannot_hold_the_start_guess_still_gets_a_prediction() -> None:
     """A weak, heavy person (ANSUR II-like: 1.647 m, 82.9 kg, z = -1.5) cannot hold the 50 N initial-guess box at
     the floor start (spine extension at 106 % of its strength): the initial guess then holds the lowest allowed
-    weight, and the maximum weight is predicted, below 50 N."""
+    weight, and the maximum weight is predicted, below 50 N (on a coarse node-only grid: the fallback is the
+    initial guess's, whatever the grid)."""
+    import dataclasses
     from pathlib import Path
 
     from liftpin.subject import Subject
     from liftpin.task import load_task
 
     task = load_task(Path(__file__).resolve().parents[1] / "pipelines" / "subject8_2d.toml")
+    task = dataclasses.replace(task, solver=dataclasses.replace(task.solver, n_control_points=8, n_nodes=16,
+                                                                refine=False, progress=False))
     person = Subject(name="weak_heavy", stature_m=1.647, mass_kg=82.9, sex="female", strength_z=-1.504)
     with pytest.raises(LiftpinError, match="spine extension"):
         predict_posture(LiftProblem(task, person), 0.0, 50.0)
