@@ -69,6 +69,17 @@ def cpu_model() -> str:
     return platform.processor() or platform.machine()
 
 
+def mapped_casadi_openblas() -> set[str]:
+    """The paths of casadi's bundled OpenBLAS copies mapped into this process (``libcasadi-tp-openblas*``; read
+    from ``/proc/self/maps``, empty where there is none, or off Linux)."""
+    try:
+        with open("/proc/self/maps", encoding="utf-8") as maps:
+            return {line.split(maxsplit=5)[5].strip() for line in maps
+                    if "libcasadi-tp-openblas" in line and len(line.split(maxsplit=5)) == 6}
+    except OSError:  # not Linux
+        return set()
+
+
 def blas_kernels() -> dict[str, str]:
     """The kernel each OpenBLAS library loaded in this process runs, by file name: NumPy's and SciPy's choose it
     by CPU at load time (or as ``OPENBLAS_CORETYPE`` says), casadi's (which MUMPS uses) is built for one. The same
@@ -80,13 +91,7 @@ def blas_kernels() -> dict[str, str]:
 
     out = {Path(lib["filepath"]).name: str(lib.get("architecture")) for lib in threadpool_info()
            if lib.get("internal_api") == "openblas"}
-    try:
-        with open("/proc/self/maps", encoding="utf-8") as maps:
-            mapped = {line.split(maxsplit=5)[5].strip() for line in maps
-                      if "libcasadi-tp-openblas" in line and len(line.split(maxsplit=5)) == 6}
-    except OSError:  # not Linux
-        mapped = set()
-    for path in sorted(mapped):
+    for path in sorted(mapped_casadi_openblas()):
         try:
             name = ctypes.CDLL(path).openblas_get_corename
         except (OSError, AttributeError):

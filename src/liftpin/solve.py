@@ -77,14 +77,10 @@ def _casadi_openblas() -> list[object]:
     import ctypes
     from pathlib import Path
 
+    from liftpin.provenance import mapped_casadi_openblas
+
     folder = Path(ca.__file__).parent
-    try:
-        with open("/proc/self/maps", encoding="utf-8") as maps:
-            mapped = {line.split(maxsplit=5)[5].strip() for line in maps
-                      if "libcasadi-tp-openblas" in line and len(line.split(maxsplit=5)) == 6}
-    except OSError:  # not Linux
-        mapped = set()
-    paths = sorted(mapped | {str(p) for p in folder.glob("libcasadi-tp-openblas*.so.0")})
+    paths = sorted(mapped_casadi_openblas() | {str(p) for p in folder.glob("libcasadi-tp-openblas*.so.0")})
     if not paths:  # another platform's names (.dylib, .dll): every copy the wheel has
         paths = sorted(str(p) for p in folder.glob("libcasadi-tp-openblas*"))
     libs = []
