@@ -93,3 +93,24 @@ def test_cli_prints_one_line_without_traceback(tmp_path, capsys) -> None:
     assert code == 2
     assert err.count("\n") == 1 and err.startswith("liftpin: error: no feasible static posture"), err
     assert "Traceback" not in err and "needs" in err
+
+
+def test_a_3d_task_whose_2d_guess_cannot_pose_says_so() -> None:
+    """A full40 task's initial guess is the sagittal10 prediction of the same task, so an unreachable end is found
+    there first: the message keeps its reason (out of reach, with the distance) and says that the 2D initial
+    guess found it, so that a user of the 3D task is not told of a model they did not ask for without context."""
+    from liftpin.solve import initial_guess
+    from liftpin.task import task_from_dict
+    from tests.tasks import small_3d_lift
+
+    data = small_3d_lift("far")
+    data["end"] = {"box_x_m": 1.5, "box_bottom_z_m": 1.6}
+    data["table"] = {"edge_x_m": 1.49, "height_m": 1.6}
+    task = task_from_dict(data)
+    prob = LiftProblem(task, load_subject(task.study.subject))
+    with pytest.raises(LiftpinError) as err:
+        initial_guess(prob, 150.0, 1.5, progress=False)
+    text = str(err.value)
+    assert text.startswith("no feasible static posture holds the box") and "at the end of the lift: out of reach" \
+        in text, text
+    assert text.endswith("(found by the 3D initial guess: the sagittal10 prediction of the same task)"), text

@@ -248,7 +248,14 @@ def _initial_guess_spatial(prob: LiftProblem, progress: bool) -> np.ndarray:
     solves the same task (its starts, and its standing-up phase with ``motion.stand_up``); only its lift is
     carried over, and :func:`initial_guess` fills the standing-up phase."""
     task2 = sagittal_guess_task(prob.task, prob.subject)
-    sol2 = predict(task2, prob.subject, progress=False)
+    try:
+        sol2 = predict(task2, prob.subject, progress=False)
+    except LiftpinError as err:
+        if type(err) is not LiftpinError:  # a typed error names its field and model itself
+            raise
+        # e.g. no feasible static posture: say that the 2D guess found it, not the 3D problem
+        raise LiftpinError(f"{err} (found by the 3D initial guess: the sagittal10 prediction of the same "
+                           "task)") from None
     if not sol2.success:
         raise LiftpinError("the 2D prediction used as the 3D initial guess did not converge: " + sol2.reason())
     if progress:
@@ -260,11 +267,11 @@ def _initial_guess_spatial(prob: LiftProblem, progress: bool) -> np.ndarray:
     b = basis(lay.n_ctrl, tr["s"]).values
     x0 = np.zeros(lay.nx)
     for j, name in enumerate(fl.independent):
-        kind = name.removesuffix("_r").removesuffix("_l")
-        source = {"lumbar_flexion": "spine_flexion"}.get(name, kind)
+        # the 2D spine angle goes to the lumbar joint alone: thoracic flexion starts at 0
+        source = None if name == "thoracic_flexion" else _sagittal_name(name)
         if source in sol2.joint_names:
             target = sol2.column(source)
-        elif kind == "shoulder_abduction":
+        elif source == "shoulder_abduction":
             target = np.full(len(b), INITIAL_ABDUCTION_RAD)
         else:
             target = np.zeros(len(b))
