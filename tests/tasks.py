@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import copy
+import functools
 
 
 def small_3d_lift(name: str) -> dict:
@@ -41,3 +42,15 @@ def small_2d_lift(name: str, **sections: dict) -> dict:
     }
     task.update(sections)
     return copy.deepcopy(task)
+
+
+@functools.cache
+def solved_small_2d_lift():
+    """(task, solution) of ``small_2d_lift("small_2d")``, solved once per test process (each pytest-xdist worker)
+    and shared by the modules that check that one prediction (toes, clearance, constraint grids): about 15 s each
+    here. Read it; do not change it."""
+    from liftpin.solve import predict
+    from liftpin.task import task_from_dict
+
+    task = task_from_dict(small_2d_lift("small_2d"))
+    return task, predict(task)

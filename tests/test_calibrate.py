@@ -110,7 +110,8 @@ def test_calibrate_recovers_the_z_score_of_a_predicted_weight(tmp_path, capsys) 
     z gives that W (within the 0.5 N tolerance), the z is near 0.4, the files say they are calibrated, and the
     subject file loads back. W(z) is not strictly monotone on this coarse grid: local optima make a plateau
     (measured: W = 195.24 N at z = 0.333, 195.17 N at z = 0.4, 196.60 N at z = 0.45), so 0.5 N pins z only to
-    that plateau, not to 0.01."""
+    that plateau, not to 0.01. The bracket [0, 1] holds the root and keeps the search to a few predictions (from
+    [-1, 2] it took about 60 s here, from [0, 1] 25 s)."""
     from liftpin.solve import predict
     from liftpin.task import load_task
 
@@ -123,7 +124,7 @@ def test_calibrate_recovers_the_z_score_of_a_predicted_weight(tmp_path, capsys) 
     target = predict(task, dataclasses.replace(reference_subject(), strength_z=0.4)).weight_N
     code = main(["calibrate", str(tmp_path / "p.toml"), "--out", str(tmp_path / "cal"), "--quiet",
                  "--measured-weight-N", f"{target:.6f}", "--source", "test: predicted at z = 0.4",
-                 "--z-bracket", "-1", "2"])
+                 "--z-bracket", "0", "1"])
     assert code == 0, capsys.readouterr().err
     report = json.loads((tmp_path / "cal" / "calibration.json").read_text())
     assert report["kind"] == "calibration" and report["converged"]
@@ -132,7 +133,7 @@ def test_calibrate_recovers_the_z_score_of_a_predicted_weight(tmp_path, capsys) 
     again = predict(task, dataclasses.replace(reference_subject(), strength_z=report["z"])).weight_N
     assert abs(again - target) <= 0.5 + 1e-6
     assert report["z"] == pytest.approx(0.4, abs=0.15)
-    assert [e["z"] for e in report["evaluations"][:2]] == [-1.0, 2.0]
+    assert [e["z"] for e in report["evaluations"][:2]] == [0.0, 1.0]
     assert report["iterations"] == len(report["evaluations"]) - 2
     toml_path = tmp_path / "cal" / "subject8_calibrated.toml"
     text = toml_path.read_text()

@@ -14,10 +14,8 @@ import pinocchio as pin
 import pytest
 
 from liftpin.problem.constraints.collision import max_below, segment_box_distance
-from liftpin.solve import predict
 from liftpin.subject import reference_subject
-from liftpin.task import task_from_dict
-from tests.tasks import small_2d_lift
+from tests.tasks import solved_small_2d_lift
 
 SCALE = 0.01  # [m] collision.smoothing_m default
 # the smooth distance is never above the exact one and at most this far below it (measured 7.2 mm on 400 random
@@ -92,7 +90,6 @@ def test_max_below_never_exceeds_the_max(rng) -> None:
 
 
 # --- on a prediction --------------------------------------------------------------------------------------------
-TASK = small_2d_lift("clearance_small")
 
 
 def capsules_of(model: pin.Model, skeleton, q: np.ndarray, collision) -> list[tuple[str, np.ndarray, np.ndarray,
@@ -124,8 +121,7 @@ def test_prediction_box_clears_every_capsule_and_the_table_at_every_sample() -> 
     than the table row's 1 mm between-node tolerance."""
     from liftpin.model import load_model
 
-    task = task_from_dict(TASK)
-    sol = predict(task)
+    task, sol = solved_small_2d_lift()
     assert sol.success, sol.summary()
     loaded = load_model("sagittal10", reference_subject())
     tr = sol.trajectories

@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 
 from liftpin.problem.lift_problem import LiftProblem
-from liftpin.solve import predict, solution_from_vector
+from liftpin.solve import solution_from_vector
 from liftpin.subject import reference_subject
 from liftpin.task import task_from_dict
-from tests.tasks import small_2d_lift
+from tests.tasks import small_2d_lift, solved_small_2d_lift
 
 
 @pytest.fixture(scope="module")
@@ -44,8 +44,7 @@ def test_prediction_on_per_block_grids_holds_every_row_between_nodes() -> None:
     """The coarse 2D reference lift: the check adds nodes for some blocks only, the result is trusted on the
     full check grid, and reading its decision vector back (every row re-checked at every node it held and on the
     check grid) trusts it too."""
-    task = task_from_dict(small_2d_lift("grids_solve"))
-    sol = predict(task)
+    task, sol = solved_small_2d_lift()
     assert sol.success, sol.summary()
     by_block = sol.check_grid["constraint_only_nodes_by_block"]
     assert by_block and sol.check_grid["refinements"] >= 1

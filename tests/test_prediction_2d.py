@@ -32,7 +32,9 @@ def _task(model: str, **sections):
 
 @pytest.fixture(scope="module")
 def min_effort_10():
-    task = _task("sagittal10", objective={"kind": "min_effort"}, motion={"box_weight_N": 150.0})
+    # one start (liftpin's three starts are tests/test_starts.py's): 20 s -> 9 s here
+    task = _task("sagittal10", objective={"kind": "min_effort"}, motion={"box_weight_N": 150.0},
+                 solver={"initial_lift_times_s": [2.0]})
     return task, predict(task)
 
 
@@ -190,7 +192,8 @@ def test_experimental_postures_constrain_and_are_compared(min_effort_10, tmp_pat
     (tmp_path / "measured.mot").write_text("\n".join(rows) + "\n")
     constrained = dataclasses.replace(
         task, experiment=dataclasses.replace(task.experiment, coordinates=str(tmp_path / "measured.mot")),
-        motion=dataclasses.replace(task.motion, box_weight_N=180.0))
+        motion=dataclasses.replace(task.motion, box_weight_N=180.0),
+        solver=dataclasses.replace(task.solver, initial_lift_times_s=(2.0,)))
     sol2 = predict(constrained)
     assert sol2.success, sol2.summary()
     from liftpin.experiment import posture_targets, rms_errors_deg

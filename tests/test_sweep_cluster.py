@@ -1,8 +1,8 @@
 """Population sweeps on a real Dask cluster of worker processes (issue 16): a worker killed with SIGKILL in the
 middle of a solve, and a sweep interrupted (SIGTERM, handled as Ctrl-C) and resumed. Both sweep the same four
-people on a fast 5-link fixed-weight lift (about 2 to 4 s per solve), so the resumed sweep is compared number for
-number with the one that lost a worker: with start = "default" each sample's answer depends on that sample
-alone."""
+people on a fast 5-link fixed-weight lift from one start (5 to 8 s per solve here; liftpin's three starts took 13
+to 20 s), so the resumed sweep is compared number for number with the one that lost a worker: with start =
+"default" each sample's answer depends on that sample alone."""
 
 from __future__ import annotations
 
@@ -57,6 +57,7 @@ disabled = ["toe_strength"]
 [solver]
 n_control_points = 8
 n_nodes = 17
+initial_lift_times_s = [1.5]
 """
 
 
@@ -137,7 +138,7 @@ def test_a_killed_worker_does_not_lose_a_sample(killed_worker_sweep) -> None:
     assert summary["engine"].startswith("dask.distributed") and "scheduler tcp://" in summary["engine"]
 
 
-@pytest.mark.slow  # 65 s; the default suite keeps the killed-worker test on the same sweep
+@pytest.mark.slow  # 34 s; the default suite keeps the killed-worker test on the same sweep
 def test_an_interrupted_sweep_resumes_without_recomputing(tmp_path, killed_worker_sweep) -> None:
     population = _files(tmp_path)
     out = tmp_path / "out"

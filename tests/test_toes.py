@@ -22,7 +22,7 @@ from liftpin.solve import predict
 from liftpin.strength import mtp_flexor_strength
 from liftpin.subject import GRAVITY_M_S2, reference_subject
 from liftpin.task import task_from_dict
-from tests.tasks import small_2d_lift
+from tests.tasks import small_2d_lift, solved_small_2d_lift
 
 # Goldmann & Brueggemann (2012) J Anat 221:187, MPJ at 0° (foot flat): 6.3 ± 2.6 N·m per foot (typed here
 # from the paper's abstract, not read from liftpin)
@@ -62,8 +62,7 @@ def toe_torque_needed(model: pin.Model, q: np.ndarray, v: np.ndarray, a: np.ndar
 
 @pytest.fixture(scope="module")
 def small_prediction(tmp_path_factory):
-    task = task_from_dict(TASK)
-    sol = predict(task)
+    task, sol = solved_small_2d_lift()
     out = tmp_path_factory.mktemp("toes")
     write_results(sol, task, out)
     return task, sol, out

@@ -16,9 +16,15 @@ from liftpin.task import load_task
 PIPELINE = Path(__file__).resolve().parents[1] / "pipelines" / "ayoub1998_sagittal5_16kg.toml"
 
 
-def test_a_neighbour_warm_starts_another_person_to_a_converged_lift() -> None:
+@pytest.fixture(scope="module")
+def first():
+    """The 1998 pipeline's task and its prediction from liftpin's own initial guess."""
     task = load_task(PIPELINE)
-    first = predict(task, progress=False)
+    return task, predict(task, progress=False)
+
+
+def test_a_neighbour_warm_starts_another_person_to_a_converged_lift(first) -> None:
+    task, first = first
     other = dataclasses.replace(reference_subject(), mass_kg=90.0)
     warm = predict(task, other, progress=False, start=first)
     again = predict(task, other, progress=False, start=first.x)  # the vector alone does the same
@@ -28,9 +34,8 @@ def test_a_neighbour_warm_starts_another_person_to_a_converged_lift() -> None:
     assert predict(task, progress=False, start=first).iterations < first.iterations
 
 
-def test_a_start_of_another_layout_is_refused_by_name() -> None:
-    task = load_task(PIPELINE)
-    first = predict(task, progress=False)
+def test_a_start_of_another_layout_is_refused_by_name(first) -> None:
+    task, first = first
     with pytest.raises(InvalidFieldError, match="start .*52 values"):
         predict(task, progress=False, start=first.x[:-1])
     with pytest.raises(InvalidFieldError, match="start .*finite"):
