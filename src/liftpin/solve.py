@@ -261,7 +261,7 @@ def _initial_guess_spatial(prob: LiftProblem, progress: bool) -> np.ndarray:
     if progress:
         print(f"  [2D warm start] W = {sol2.weight_N:.1f} N, T = {sol2.lift_time_s:.3f} s", flush=True)
     tr = sol2.trajectories
-    from liftpin.problem.splines import basis
+    from liftpin.problem.splines import basis, least_squares
 
     lay, fl = prob.layout, prob.flavour
     b = basis(lay.n_ctrl, tr["s"]).values
@@ -275,7 +275,7 @@ def _initial_guess_spatial(prob: LiftProblem, progress: bool) -> np.ndarray:
             target = np.full(len(b), INITIAL_ABDUCTION_RAD)
         else:
             target = np.zeros(len(b))
-        ctrl = np.linalg.lstsq(b, target, rcond=None)[0]
+        ctrl = least_squares(b, target)
         ctrl[:3], ctrl[-3:] = target[0], target[-1]  # keep the static start and end
         for i in range(lay.n_ctrl):
             x0[lay.p_index(i, j)] = ctrl[i]

@@ -251,7 +251,8 @@ def _six(t: np.ndarray) -> Inertia6:
 
 def _shift(mass: float, d: np.ndarray) -> np.ndarray:
     """Parallel-axis term m (|d|² E - d dᵀ) [kg·m²] for a CoM offset ``d`` [m]."""
-    return mass * (float(d @ d) * np.eye(3) - np.outer(d, d))
+    d = [float(v) for v in d]  # |d|² in Python floats: a BLAS dot's rounding follows the CPU's kernel
+    return mass * ((d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) * np.eye(3) - np.outer(d, d))
 
 
 def _split_foot(foot: Segment, heel_x: float, l_foot: float, ankle_z: float, height: float) -> dict[str, Segment]:

@@ -43,7 +43,7 @@ from liftpin.problem.nlp import BuiltNLP, GlobalTerms, NodeGroup, NodeTerms, bui
 from liftpin.problem.refinement import Refinements, grid_excess, merged_grid, node_grid, refinement_times
 from liftpin.problem.sagittal import Sagittal
 from liftpin.problem.spatial import Spatial
-from liftpin.problem.splines import SplineBasis, basis, node_entries
+from liftpin.problem.splines import SplineBasis, basis, combine, node_entries
 from liftpin.problem.stand_up import N_CTRL as STAND_UP_CTRL
 from liftpin.problem.stand_up import StandUp
 from liftpin.subject import Subject
@@ -314,7 +314,8 @@ class LiftProblem:
         b = basis(len(ctrl), s)
         m = len(b.s)
         joints, channels = ctrl[:, : lay.n], ctrl[:, lay.n:]
-        zs = np.hstack([b.values @ joints, b.d1 @ joints, b.d2 @ joints, CHANNEL_SCALE * (b.values @ channels),
+        zs = np.hstack([combine(b.values, joints), combine(b.d1, joints), combine(b.d2, joints),
+                        CHANNEL_SCALE * combine(b.values, channels),
                         np.tile(loads_N, (m, 1)), np.full((m, 1), duration), np.full((m, 1), c_effort),
                         np.tile(self.flavour.params.values, (m, 1))])
         return zs.T

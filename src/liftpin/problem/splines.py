@@ -53,6 +53,30 @@ def basis(n_ctrl: int, s: np.ndarray) -> SplineBasis:
     return SplineBasis(n_ctrl, s, *mats)
 
 
+def combine(weights: np.ndarray, points: np.ndarray) -> np.ndarray:
+    """``weights @ points`` ([m x k] times [k x n] or [k]), summed over k in a fixed order by elementwise products
+    and sums. Elementwise IEEE arithmetic gives the same bits on every machine; a BLAS product does not: its
+    rounding follows the kernel OpenBLAS picks for the CPU (README, "Reproducibility across machines"), and these
+    products decide where the between-node check adds nodes and where the 3D initial guess starts."""
+    w, p = np.asarray(weights, dtype=float), np.asarray(points, dtype=float)
+    out = np.zeros((w.shape[0],) + p.shape[1:])
+    for j in range(w.shape[1]):
+        out += (w[:, j, None] if p.ndim == 2 else w[:, j]) * p[j]
+    return out
+
+
+def least_squares(b: np.ndarray, target: np.ndarray) -> np.ndarray:
+    """The control points [k] whose spline best fits ``target`` [m] at the rows of the basis matrix ``b`` [m x k]
+    (least squares), by the normal equations in casadi's own dense arithmetic, not LAPACK's, for the same reason
+    as :func:`combine`; a basis matrix of a clamped cubic B-spline sampled densely is well conditioned."""
+    import casadi as ca
+
+    bt = np.ascontiguousarray(np.asarray(b, dtype=float).T)
+    a = ca.mtimes(ca.DM(bt), ca.DM(np.asarray(b, dtype=float)))
+    rhs = ca.mtimes(ca.DM(bt), ca.DM(np.asarray(target, dtype=float)))
+    return np.array(ca.solve(a, rhs)).ravel()
+
+
 def node_entries(b: SplineBasis, k: int, n: int, base: int, p_index) -> tuple[list[int], list[int], list[float]]:
     """Sparse rows of node ``k``'s input ``z = [q (n), q' (n), q'' (n), ...]`` in terms of the control points:
     (row ``base + offset + j``, column ``p_index(i, j)``, basis value) for every non-zero basis entry."""
