@@ -3,7 +3,7 @@
 <InverseDynamicsTool name="ayoub1998_sagittal5_16kg_id">
 <results_directory>id_results</results_directory>
 <model_file>ayoub1998_sagittal5_16kg.osim</model_file>
-<time_range>0 1.414862322</time_range>
+<time_range>0 1.369042486</time_range>
 <forces_to_exclude>Muscles Actuators</forces_to_exclude>
 <external_loads_file>ayoub1998_sagittal5_16kg_external_loads.xml</external_loads_file>
 <coordinates_file>ayoub1998_sagittal5_16kg_coordinates.mot</coordinates_file>
