@@ -9,6 +9,7 @@ from __future__ import annotations
 import json
 import os
 import platform
+import signal
 import subprocess
 import sys
 from pathlib import Path
@@ -100,7 +101,7 @@ def test_liftpins_products_give_the_same_bits_under_every_blas_kernel() -> None:
         env = {k: v for k, v in os.environ.items() if k != "OPENBLAS_CORETYPE"}
         env["OPENBLAS_CORETYPE"] = kernel
         run = subprocess.run([sys.executable, "-c", KERNEL_PROBE], env=env, capture_output=True, text=True, cwd=REPO)
-        if run.returncode < 0:  # SIGILL: this CPU lacks the kernel's instructions
+        if run.returncode == -signal.SIGILL:  # this CPU lacks the kernel's instructions
             pytest.skip(f"this CPU cannot run the {kernel} kernel")
         assert run.returncode == 0, run.stderr
         digests[kernel] = run.stdout.strip().splitlines()[-1]

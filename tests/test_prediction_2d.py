@@ -192,8 +192,7 @@ def test_experimental_postures_constrain_and_are_compared(min_effort_10, tmp_pat
     (tmp_path / "measured.mot").write_text("\n".join(rows) + "\n")
     constrained = dataclasses.replace(
         task, experiment=dataclasses.replace(task.experiment, coordinates=str(tmp_path / "measured.mot")),
-        motion=dataclasses.replace(task.motion, box_weight_N=180.0),
-        solver=dataclasses.replace(task.solver, initial_lift_times_s=(2.0,)))
+        motion=dataclasses.replace(task.motion, box_weight_N=180.0))  # one start, as the fixture's
     sol2 = predict(constrained)
     assert sol2.success, sol2.summary()
     from liftpin.experiment import posture_targets, rms_errors_deg

@@ -56,3 +56,18 @@ def test_muscle_table_from_summaries(tmp_path, monkeypatch) -> None:
     assert erector == "| erector spinae | shown |  |  |"
     assert "| hip flexion reserve peak (/ ID peak), r / l | – | 12.4 / 12.5 N·m (0.06 / 0.07) |" in text
     assert "5 ms, 301, 184 s + 27 s" in text
+
+
+def test_results_header_names_the_machine_of_each_result(tmp_path, monkeypatch) -> None:
+    """The results block's header takes the machine from each ``result.json``'s provenance: one machine once; two
+    machines each with its studies; a result without a recorded CPU as an unrecorded machine."""
+    mod = _module()
+    monkeypatch.setattr(mod, "REPO", tmp_path)
+    epyc = {"cpu": "AMD EPYC", "cores": 2, "machine": "x86_64", "python": "3.11.7"}
+    for study in ("subject8_2d", "subject8_3d"):
+        (tmp_path / "export" / study).mkdir(parents=True)
+        (tmp_path / "export" / study / "result.json").write_text(json.dumps({"provenance": epyc}))
+    assert mod.measured_on() == "AMD EPYC, 2 cores (x86_64, Python 3.11.7) (each `result.json`'s provenance)"
+    (tmp_path / "export" / "subject8_3d" / "result.json").write_text(json.dumps({"provenance": {}}))
+    assert mod.measured_on() == ("AMD EPYC, 2 cores (x86_64, Python 3.11.7) (`subject8_2d`); an unrecorded machine "
+                                 "(`subject8_3d`) (each `result.json`'s provenance)")

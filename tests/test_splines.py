@@ -5,6 +5,7 @@ NumPy's ``@`` and ``lstsq`` to round-off, on random shapes (hypothesis); their p
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -16,10 +17,22 @@ from liftpin.problem.splines import basis, combine, least_squares
 def test_combine_is_the_matrix_product(m: int, k: int, n: int, seed: int) -> None:
     rng = np.random.default_rng(seed)
     w = rng.normal(size=(m, k))
-    p = rng.normal(size=(k, n)) if n else rng.normal(size=k)  # n = 0: a vector of points
-    out = combine(w, p)
-    assert out.shape == (w @ p).shape
-    np.testing.assert_allclose(out, w @ p, rtol=0, atol=1e-12 * max(1.0, np.abs(w).sum(1).max() * np.abs(p).max()))
+    for p in (rng.normal(size=(k, n)), rng.normal(size=k)):  # n = 0: no splines (sagittal10's channels)
+        out = combine(w, p)
+        assert out.shape == (w @ p).shape
+        scale = max(1.0, np.abs(w).sum(1).max() * (np.abs(p).max() if p.size else 0.0))
+        np.testing.assert_allclose(out, w @ p, rtol=0, atol=1e-12 * scale)
+
+
+def test_bad_shapes_are_refused() -> None:
+    """A product or fit of mismatched shapes raises instead of broadcasting, and a basis with fewer samples than
+    control points (least squares not determined) is refused rather than answered with NaNs."""
+    with pytest.raises(ValueError, match="combine"):
+        combine(np.ones((3, 4)), np.ones((4, 2, 2)))
+    with pytest.raises(ValueError, match="combine"):
+        combine(np.ones((3, 4)), np.ones((5, 2)))
+    with pytest.raises(ValueError, match="least_squares"):
+        least_squares(basis(10, np.linspace(0.0, 1.0, 6)).values, np.zeros(6))
 
 
 @settings(max_examples=30, deadline=None)

@@ -255,7 +255,7 @@ def _initial_guess_spatial(prob: LiftProblem, progress: bool) -> np.ndarray:
             raise
         # e.g. no feasible static posture: say that the 2D guess found it, not the 3D problem
         raise LiftpinError(f"{err} (found by the 3D initial guess: the sagittal10 prediction of the same "
-                           "task)") from None
+                           "task)") from err
     if not sol2.success:
         raise LiftpinError("the 2D prediction used as the 3D initial guess did not converge: " + sol2.reason())
     if progress:

@@ -55,10 +55,13 @@ def basis(n_ctrl: int, s: np.ndarray) -> SplineBasis:
 
 def combine(weights: np.ndarray, points: np.ndarray) -> np.ndarray:
     """``weights @ points`` ([m x k] times [k x n] or [k]), summed over k in a fixed order by elementwise products
-    and sums. Elementwise IEEE arithmetic gives the same bits on every machine; a BLAS product does not: its
-    rounding follows the kernel OpenBLAS picks for the CPU (README, "Reproducibility across machines"), and these
-    products decide where the between-node check adds nodes and where the 3D initial guess starts."""
+    and sums, each a separate NumPy operation (no fused multiply-add). Correctly rounded elementwise arithmetic
+    gives the same bits on any x86-64 CPU with the same wheels; a BLAS product does not: its rounding follows the
+    kernel OpenBLAS picks for the CPU (README, "Reproducibility across machines"), and these products decide where
+    the between-node check adds nodes and where the 3D initial guess starts."""
     w, p = np.asarray(weights, dtype=float), np.asarray(points, dtype=float)
+    if w.ndim != 2 or p.ndim not in (1, 2) or w.shape[1] != p.shape[0]:
+        raise ValueError(f"combine: weights {w.shape} and points {p.shape} are not [m x k] and [k x n] or [k]")
     out = np.zeros((w.shape[0],) + p.shape[1:])
     for j in range(w.shape[1]):
         out += (w[:, j, None] if p.ndim == 2 else w[:, j]) * p[j]
@@ -71,10 +74,17 @@ def least_squares(b: np.ndarray, target: np.ndarray) -> np.ndarray:
     as :func:`combine`; a basis matrix of a clamped cubic B-spline sampled densely is well conditioned."""
     import casadi as ca
 
-    bt = np.ascontiguousarray(np.asarray(b, dtype=float).T)
-    a = ca.mtimes(ca.DM(bt), ca.DM(np.asarray(b, dtype=float)))
+    b = np.asarray(b, dtype=float)
+    if b.ndim != 2 or b.shape[0] < b.shape[1] or np.shape(target) != (b.shape[0],):
+        raise ValueError(f"least_squares: a basis {b.shape} with at least as many rows as columns and a target of "
+                         f"its rows, got {np.shape(target)}")
+    bt = np.ascontiguousarray(b.T)
+    a = ca.mtimes(ca.DM(bt), ca.DM(b))
     rhs = ca.mtimes(ca.DM(bt), ca.DM(np.asarray(target, dtype=float)))
-    return np.array(ca.solve(a, rhs)).ravel()
+    ctrl = np.array(ca.solve(a, rhs)).ravel()
+    if not np.all(np.isfinite(ctrl)):
+        raise ValueError("least_squares: the basis does not determine the control points (singular normal equations)")
+    return ctrl
 
 
 def node_entries(b: SplineBasis, k: int, n: int, base: int, p_index) -> tuple[list[int], list[int], list[float]]:
