@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from readme_blocks import read_block, tree_commit, write_block
+from readme_blocks import machine, read_block, tree_commit, write_block
 
 REPO = Path(__file__).resolve().parents[1]
 PIPELINE = REPO / "pipelines" / "lift15kg_held_2d.toml"
@@ -81,7 +81,7 @@ def main() -> int:
         read_block("hold")  # the markers exist, or nothing is computed
     commit = tree_commit()
     rows = [run(h) for h in args.holds] + [run(float("inf"))]
-    body = (f"Measured by `python benchmarks/end_hold.py` on this machine at tree {commit} "
+    body = (f"Measured by `python benchmarks/end_hold.py` on {machine()} at tree {commit} "
             f"(`pipelines/lift15kg_held_2d.toml` with a free end and `motion.hold_end_s` changed, then the pipeline "
             f"itself; \"room\": how far inside its limit the joint could be held with the box still held, "
             f"`liftpin.static_ends`):\n\n{table(rows)}")

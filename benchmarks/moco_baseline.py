@@ -44,7 +44,7 @@ from liftpin.problem.splines import basis
 from liftpin.solve import predict
 from liftpin.subject import GRAVITY_M_S2, load_subject
 from liftpin.task import load_task
-from readme_blocks import write_block
+from readme_blocks import machine, write_block
 
 REPO = Path(__file__).resolve().parents[1]
 OUT = REPO / "benchmarks" / "out" / "moco"
@@ -268,7 +268,7 @@ def ratios(runs: list[dict]) -> list[tuple[dict, dict, dict | None]]:
 
 def readme_table(runs: list[dict]) -> str:
     """The README's Moco block: every run on the common metric, then the time ratios."""
-    lines = [f"Measured by `python benchmarks/moco_baseline.py` (`make bench`) on this machine ({platform.machine()}, "
+    lines = [f"Measured by `python benchmarks/moco_baseline.py` (`make bench`) on {machine()} ({platform.machine()}, "
              f"Python {platform.python_version()}), one solver at a time, single-threaded (liftpin: median of 3 "
              "runs, wall time including build and initial guess; Moco: its `solve()`):", "",
              "| tool | mesh | variables / constraints | iterations | wall time | own objective | common effort |",

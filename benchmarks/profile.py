@@ -30,7 +30,7 @@ from liftpin.solve import predict
 from liftpin.subject import load_subject
 from liftpin.task import load_task
 from machine import CpuShare, rnea_us
-from readme_blocks import tree_commit, write_block
+from readme_blocks import machine, tree_commit, write_block
 
 REPO = Path(__file__).resolve().parents[1]
 DEFAULT = ["pipelines/subject8_2d.toml", "pipelines/ayoub1998_sagittal5_16kg.toml", "pipelines/subject8_3d.toml"]
@@ -100,8 +100,8 @@ def moco_ratio() -> str:
 
 def summary(rows: list[dict], commit: str, speed: str) -> str:
     """The README's speed block; ``speed``: the machine's speed during the runs, in words."""
-    lines = [f"Measured by `python benchmarks/profile.py` (`make bench`) at commit {commit} on this machine "
-             f"({platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}), one process, "
+    lines = [f"Measured by `python benchmarks/profile.py` (`make bench`) at commit {commit} on {machine()} "
+             f"({platform.machine()}, Python {platform.python_version()}), one process, "
              f"compile cache warm. Machine speed during the runs: {speed}.", "",
              "| case | target | build + solve | vs target | IPOPT runs | iterations | nodes / constraints (last run) "
              "| IPOPT's own work | NLP functions (Hessian) | outside the runs | W [N] | T [s] |",
