@@ -6,7 +6,7 @@
 <force_set_files>subject8_2d_rajagopal2016_actuators.xml</force_set_files>
 <results_directory>cmc</results_directory>
 <initial_time>0</initial_time>
-<final_time>1.60526225</final_time>
+<final_time>1.591012773</final_time>
 <solve_for_equilibrium_for_auxiliary_states>true</solve_for_equilibrium_for_auxiliary_states>
 <maximum_number_of_integrator_steps>30000</maximum_number_of_integrator_steps>
 <maximum_integrator_step_size>1</maximum_integrator_step_size>
