@@ -12,10 +12,9 @@ from liftpin.exceptions import LiftpinError
 from liftpin.problem.lift_problem import LiftProblem
 from liftpin.problem.splines import trapezoid_weights
 from liftpin.problem.stand_up import BOX_BLOCKS, N_CTRL, N_NODES
-from liftpin.results import task_dict
 from liftpin.solve import predict
 from liftpin.subject import GRAVITY_M_S2, load_subject, reference_subject
-from liftpin.task import load_task, task_from_dict
+from liftpin.task import task_from_dict
 from tests.tasks import small_2d_lift, small_3d_lift
 
 REPO = Path(__file__).resolve().parents[1]
@@ -91,14 +90,12 @@ def test_stand_up_layout_and_upright_end() -> None:
 
 @pytest.fixture(scope="module")
 def reference_with_stand_up():
-    """The 2D reference task (pipelines/subject8_2d.toml) with a standing-up phase of free duration: about 45 s.
-    (Its run C restarts cold after a failed warm start and needs 12 refinement rounds; with the old default of
-    10 it ended 2.5e-6 beyond a hip strength row between nodes, and was sealed.)"""
-    task = load_task(REPO / "pipelines" / "subject8_2d.toml")
-    data = task_dict(task)
-    data.pop("source", None)
-    data["motion"].update(stand_up=True)
-    data["solver"]["progress"] = False
+    """The 2D reference lift on the coarse grid of ``small_2d_lift`` (checked and refined between its nodes) with a
+    standing-up phase of free duration. On the reference grid of pipelines/subject8_2d.toml this took 40-45 s here
+    (the README's stand_up block solves that one; its run C needed 12 refinement rounds, hence the default
+    ``solver.max_refinements`` of 20, tested below)."""
+    data = small_2d_lift("reference_with_stand_up")
+    data["motion"] = dict(data["motion"], stand_up=True)
     task = task_from_dict(data)
     subject = load_subject(task.study.subject)
     sol = predict(task, subject)
@@ -251,3 +248,10 @@ def test_initial_guess_fills_the_standing_up_phase(lift) -> None:
     assert np.abs(last[prob.stand_up.upright]).max() > 0.1  # a set-down posture that is not upright
     np.testing.assert_allclose(ret[-1, prob.stand_up.upright], 0.0, atol=1e-12)
     assert x0[lay.tr_index] == 1.2
+
+
+def test_default_refinement_rounds_cover_the_reference_with_stand_up() -> None:
+    """The 2D reference with a free standing-up time needed 12 refinement rounds (README stand_up block, 1038845):
+    with the old default of 10 it was sealed 2.5e-6 beyond a hip strength row; the default is 20."""
+    data = small_2d_lift("rounds")
+    assert task_from_dict(data).solver.max_refinements == 20
