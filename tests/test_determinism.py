@@ -2,7 +2,8 @@
 prediction: the 1998 prediction with OMP_NUM_THREADS=1, with the environment's default, and with that default after
 an early build give the same lift time, objective and decision vector (liftpin holds IPOPT's BLAS/OpenMP libraries
 to one thread itself). Nor on the BLAS kernel that NumPy's OpenBLAS picks for the CPU: liftpin's own products
-(the spline samples of the between-node check, the 3D guess's spline fit) give the same bits under every kernel."""
+(the spline samples of the between-node check, the 3D guess's spline fit) give the same bits under an FMA kernel
+and a baseline one (the whole 2D prediction under every kernel is benchmarks/blas_kernels.py's)."""
 
 from __future__ import annotations
 
@@ -91,7 +92,7 @@ print(digest.hexdigest())
 
 
 @pytest.mark.skipif(platform.machine() != "x86_64", reason="OpenBLAS kernel names of x86-64")
-def test_liftpins_products_give_the_same_bits_under_every_blas_kernel() -> None:
+def test_liftpins_products_give_the_same_bits_under_an_fma_and_a_baseline_blas_kernel() -> None:
     """Fresh processes with NumPy's OpenBLAS on its FMA kernel (``Haswell``) and on one every x86-64 CPU runs
     (``Prescott``): the node inputs of the between-node check at many points and the least-squares spline fit
     are bit for bit the same. With NumPy's ``@`` and ``lstsq`` they were not, and the 2D reference moved
