@@ -5,6 +5,8 @@ from __future__ import annotations
 import copy
 import functools
 
+import numpy as np
+
 
 def small_3d_lift(name: str) -> dict:
     """A coarse 3D minimum-effort lift (12 nodes, 8 control points, 150 N, T = 1.5 s, node-only) for tests of
@@ -48,9 +50,17 @@ def small_2d_lift(name: str, **sections: dict) -> dict:
 def solved_small_2d_lift():
     """(task, solution) of ``small_2d_lift("small_2d")``, solved once per test process (each pytest-xdist worker)
     and shared by the modules that check that one prediction (toes, clearance, constraint grids): about 15 s each
-    here. Read it; do not change it."""
+    here. Its decision vector, node times and (when trusted) output-grid trajectories are read-only, so a test
+    that changes them in place fails there instead of changing what the other modules check."""
     from liftpin.solve import predict
     from liftpin.task import task_from_dict
 
     task = task_from_dict(small_2d_lift("small_2d"))
-    return task, predict(task)
+    sol = predict(task)
+    sol.x_final.setflags(write=False)
+    sol.node_s.setflags(write=False)
+    if sol.success:
+        for values in sol.trajectories.values():
+            if isinstance(values, np.ndarray):
+                values.setflags(write=False)
+    return task, sol
