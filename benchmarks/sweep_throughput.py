@@ -24,7 +24,7 @@ from pathlib import Path
 import pandas as pd
 
 from liftpin.sweep import load_population, run_sweep
-from readme_blocks import read_block, tree_commit, write_block
+from readme_blocks import machine, read_block, tree_commit, write_block
 
 REPO = Path(__file__).resolve().parents[1]
 HEADER = ("| date (UTC) | commit | population | samples | workers | compile cache | converged | wall [s] | "
@@ -56,7 +56,7 @@ def measure(population: Path, workers: int, warm_cache: bool = False, keep: Path
     return {
         "date_utc": datetime.now(UTC).strftime("%Y-%m-%d %H:%M"),
         "commit": tree_commit(),
-        "machine": f"{platform.machine()}, {os.cpu_count()} cores, python {platform.python_version()}",
+        "machine": f"{machine()} ({platform.machine()}, python {platform.python_version()})",
         "population": population.name,
         "task": spec.base_task.study.name,
         "samples": summary["samples"],
