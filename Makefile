@@ -42,7 +42,7 @@ run: $(STAMP)
 
 # Every generated README block from this tree, for a change that moves the predictions: the main job (`make run`,
 # CMC included when ../shared is present) beside the studies that solve the pipelines themselves (sensitivity,
-# calibration, standing up, end hold, end margin, BLAS kernels), two lanes on the two cores (the blocks are written under a lock), then the
+# calibration, standing up, end hold, end margin, end discomfort, BLAS kernels), two lanes on the two cores (the blocks are written under a lock), then the
 # blocks that measure time, alone: the sweep throughput and the speed table. The Moco comparison (make bench)
 # uses constant torque bounds and is left out. 1 h 38 min here (d6883d7); the prose around the blocks is not regenerated.
 readme: $(STAMP)
@@ -56,6 +56,7 @@ readme-studies: $(STAMP)
 	$(BIN)/python benchmarks/stand_up.py
 	$(BIN)/python benchmarks/end_hold.py
 	$(BIN)/python benchmarks/end_off_limits.py --3d
+	$(BIN)/python benchmarks/end_discomfort.py --3d
 	$(BIN)/python benchmarks/blas_kernels.py
 
 # The default test suite (slow tests deselected; see pyproject markers) on two worker processes (pytest-xdist;

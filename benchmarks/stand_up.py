@@ -47,11 +47,12 @@ VARIANTS: dict[str, list[tuple[str, dict, dict]]] = {
 }
 
 
-def variant(name: str, motion: dict, solver: dict) -> LiftTask:
-    """Pipeline ``name`` with ``motion`` and ``solver`` options replaced (progress lines off)."""
+def variant(name: str, motion: dict, solver: dict, objective: dict | None = None) -> LiftTask:
+    """Pipeline ``name`` with ``motion``, ``solver`` and ``objective`` options replaced (progress lines off)."""
     data = task_dict(load_task(REPO / "pipelines" / f"{name}.toml"))
     data.pop("source", None)
     data["motion"].update(motion)
+    data["objective"].update(objective or {})
     data["solver"].update(solver)
     data["solver"]["progress"] = False
     return task_from_dict(data)

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from liftpin.exceptions import LiftpinError
-from liftpin.problem.lift_problem import LiftProblem
+from liftpin.problem.lift_problem import N_PARAMS, LiftProblem
 from liftpin.subject import reference_subject
 from liftpin.task import task_from_dict
 from tests.tasks import small_2d_lift, small_3d_lift
@@ -37,10 +37,10 @@ def test_hold_adds_the_static_effort_of_the_end_posture(model: str, kind: str, r
     hold = 2.5
     prob = LiftProblem(task_from_dict(_held(model, hold, kind)), reference_subject())
     lay = prob.layout
-    x, p = ca.SX.sym("x", lay.nx), ca.SX.sym("p", 2)
+    x, p = ca.SX.sym("x", lay.nx), ca.SX.sym("p", N_PARAMS)
     term = ca.Function("hold", [x, p], [prob.hold_effort(x, p)])
     base = LiftProblem(task_from_dict(_held(model, 0.0, kind)), reference_subject())
-    assert float(ca.Function("h0", [x, p], [base.hold_effort(x, p)])(np.zeros(lay.nx), [1.0, 0.0])) == 0.0
+    assert float(ca.Function("h0", [x, p], [base.hold_effort(x, p)])(np.zeros(lay.nx), [1.0, 0.0, 0.0])) == 0.0
     lbx, ubx = prob.bounds()
     for _ in range(3):
         xv = rng.uniform(np.where(np.isfinite(lbx), lbx, -0.3), np.where(np.isfinite(ubx), ubx, 0.3))
@@ -48,7 +48,7 @@ def test_hold_adds_the_static_effort_of_the_end_posture(model: str, kind: str, r
         z = prob.node_inputs(xv, np.array([1.0]), c_effort=c_e)
         o_end = float(prob.node_function(z)[1])  # c_effort · T · effort(s = 1)
         expected = hold * o_end / xv[lay.t_index]
-        assert float(term(xv, [c_e, 0.7])) == pytest.approx(expected, rel=1e-12, abs=1e-14)
+        assert float(term(xv, [c_e, 0.7, 0.0])) == pytest.approx(expected, rel=1e-12, abs=1e-14)
         assert expected > 0
 
 

@@ -9,7 +9,7 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from liftpin.problem.lift_problem import LiftProblem
+from liftpin.problem.lift_problem import N_PARAMS, LiftProblem
 from liftpin.subject import reference_subject
 from liftpin.task import task_from_dict
 
@@ -17,8 +17,9 @@ BASE = {"start": {"box_x_m": 0.43, "box_bottom_z_m": 0.0254}, "end": {"box_x_m":
         "table": {"edge_x_m": 0.625, "height_m": 1.0}}
 
 
-def _problem(model: str, motion: dict | None = None, **solver) -> LiftProblem:
+def _problem(model: str, motion: dict | None = None, objective: dict | None = None, **solver) -> LiftProblem:
     task = task_from_dict({"study": {"name": "d", "model": model}, **BASE, "motion": motion or {},
+                           "objective": objective or {},
                            "solver": {"n_nodes": 7, "n_control_points": 6, "progress": False, **solver}})
     return LiftProblem(task, reference_subject())
 
@@ -34,7 +35,7 @@ def _reference(prob: LiftProblem, names: list[str]):
     """f, g of the whole problem as one SX graph, and CasADi's own gradient, Jacobian and Lagrangian Hessian; the
     node rows in the order the built problem names them (``<node label>:<row name>``)."""
     lay = prob.layout
-    x, p = ca.SX.sym("x", lay.nx), ca.SX.sym("p", 2)
+    x, p = ca.SX.sym("x", lay.nx), ca.SX.sym("p", N_PARAMS)
     a, b, e, weights, _, _, labels = prob.all_nodes()  # the lift's nodes, then the standing-up phase's
     z_all = ca.mtimes(ca.DM(a.toarray()), x) + ca.DM(b) + ca.mtimes(ca.DM(e.toarray()), p)
     nz = prob.flavour.nz
@@ -55,13 +56,15 @@ def _reference(prob: LiftProblem, names: list[str]):
     return ca.Function("ref", [x, p, lam_f, lam_g], [f, ca.gradient(f, x), g, ca.jacobian(g, x), hess])
 
 
-@pytest.mark.parametrize(("model", "motion"), [("sagittal5", {}), ("sagittal10", {}),
-                                               ("sagittal10", {"stand_up": True}),
-                                               pytest.param("full40", {}, marks=pytest.mark.slow)])  # full40: 80 s
-def test_assembled_derivatives_equal_casadi_own(model: str, motion: dict, rng) -> None:
-    """Also with constraint-only nodes that hold some blocks only (each constraint on its own grid), and with the
-    standing-up phase's nodes and rows (motion.stand_up)."""
-    prob = _problem(model, motion)
+@pytest.mark.parametrize(("model", "motion", "objective"), [
+    ("sagittal5", {}, {"w_end_discomfort": 0.4}), ("sagittal10", {}, {}),
+    ("sagittal10", {"stand_up": True}, {}),
+    pytest.param("full40", {}, {"w_end_discomfort": 0.4}, marks=pytest.mark.slow)])  # full40: 80 s
+def test_assembled_derivatives_equal_casadi_own(model: str, motion: dict, objective: dict, rng) -> None:
+    """Also with constraint-only nodes that hold some blocks only (each constraint on its own grid), with the
+    standing-up phase's nodes and rows (motion.stand_up), and with the end posture's discomfort term
+    (objective.w_end_discomfort, weighted by p[2])."""
+    prob = _problem(model, motion, objective)
     blocks = sorted({b.name for b in prob.blocks})
     prob.set_constraint_times({0.23: {blocks[0]}, 0.61: set(blocks[1:3])})
     assert prob.row_mask()[:, np.searchsorted(prob.node_s, 0.23)].sum() < len(prob.node_names)
@@ -75,7 +78,7 @@ def test_assembled_derivatives_equal_casadi_own(model: str, motion: dict, rng) -
     ref = _reference(prob, names)
     for _ in range(2):
         x = _point(prob, rng)
-        p = rng.uniform(0.1, 2.0, 2)
+        p = rng.uniform(0.1, 2.0, N_PARAMS)
         lam_f = float(rng.uniform(0.5, 2.0))
         lam_g = rng.normal(size=built.ng)
         f_ref, grad_ref, g_ref, jac_ref, hess_ref = (np.array(ca.densify(v)) for v in ref(x, p, lam_f, lam_g))
@@ -126,7 +129,7 @@ def test_compiled_node_functions_equal_interpreted(rng) -> None:
     b_comp, names_comp = compiled.build()
     assert names_plain == names_comp
     x = _point(plain, rng)
-    p = np.array([0.7, 1.3])
+    p = np.array([0.7, 1.3, 0.0])
     lam = rng.normal(size=b_plain.ng)
     for key, args in (("grad_f", (x, p)), ("jac_g", (x, p)), ("hess_lag", (x, p, 1.0, lam))):
         outs_plain, outs_comp = b_plain.functions[key](*args), b_comp.functions[key](*args)

@@ -12,7 +12,7 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from liftpin.problem.lift_problem import LiftProblem
+from liftpin.problem.lift_problem import N_PARAMS, LiftProblem
 from liftpin.solve import predict
 from liftpin.subject import reference_subject
 from liftpin.task import load_task
@@ -85,7 +85,7 @@ def test_one_library_builds_each_persons_problem(tmp_path, monkeypatch, rng) -> 
     lo, hi = np.where(np.isfinite(lbx), lbx, -1.0), np.where(np.isfinite(ubx), ubx, 1.0)
     for _ in range(2):
         x = lo + (hi - lo) * rng.uniform(0.3, 0.7, len(lo))
-        p, lam_f, lam_g = rng.uniform(0.2, 2.0, 2), 1.3, rng.normal(size=nlp_shared.ng)
+        p, lam_f, lam_g = rng.uniform(0.2, 2.0, N_PARAMS), 1.3, rng.normal(size=nlp_shared.ng)
         for name, args in (("grad_f", (x, p)), ("jac_g", (x, p)), ("hess_lag", (x, p, lam_f, lam_g))):
             got, ref = (f.functions[name](*args) for f in (nlp_shared, nlp_baked))
             got, ref = ([np.array(ca.densify(v)) for v in (out if isinstance(out, tuple) else (out,))]

@@ -163,6 +163,7 @@ def result_dict(sol: Solution, task: LiftTask) -> dict[str, object]:
         "experiment_rms_deg": rms_errors_deg(sol, task),
         "joints_at_range_bounds": sol.range_bounds,
         "stand_up": sol.stand_up,
+        "end_discomfort": sol.end_discomfort,
     }
     if sol.flavour == "spatial":
         tr = sol.trajectories

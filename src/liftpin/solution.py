@@ -126,6 +126,10 @@ class Solution:
     # the standing-up phase after the set-down (motion.stand_up; None without one): time_s [s], effort_integral
     # [s] (∫ effort dt, the lift's integrand), end_posture_rad, upright_joints and its between-node check
     stand_up: dict[str, object] | None = None
+    # the joint-limit discomfort D of the posture at t = T (liftpin.problem.discomfort: 1 per joint at a limit), its
+    # weight in the objective (objective.w_end_discomfort, 0: not priced) and each joint's share above 1e-6
+    # (LiftProblem.end_discomfort_summary); None for a solution without a problem (a failed sweep member)
+    end_discomfort: dict[str, object] | None = None
     # the phase's report quantities at its normalised times (time counted from the start of the lift)
     stand_up_sampler: Callable[[np.ndarray], dict[str, np.ndarray]] | None = None
     _unsealed: bool = False

@@ -187,6 +187,16 @@ class Objective:
     τ (Ayoub's Eq. 1, with a smooth choice of direction). ``strength``: ``dynamic`` (angle- and velocity-dependent
     limits) or ``constant`` (each exertion's peak isometric torque, for comparisons with tools that only take
     constant bounds). For ``max_weight`` the weights ``w_effort`` and ``w_weight`` must not both be 0.
+
+    ``w_end_discomfort`` (default 0: the papers' objectives, unchanged) adds ``w · D(q(T))``, the joint-limit
+    discomfort of the posture at t = T (the set-down, or the end of a held lift): the penalty terms of the joint
+    discomfort function of Yang et al. (2004), 1 per joint at a range limit, 0.21 at 5 % of its range inside it,
+    about 0 beyond 10 % (:mod:`liftpin.problem.discomfort`, where the sources are), summed over every revolute
+    independent joint. Its unit is that of the objective: for ``max_weight``, Eq. 9's normalised units (each of
+    its two terms spans ``w_effort`` or ``w_weight`` between the normalisation runs; the runs A and B leave the
+    term out, so the normalisation is the papers'); for ``min_effort``, seconds of the effort integral. The weight
+    is a modelling choice with no published value for lifting: a user's setting, not a calibration. It needs a
+    free end posture (not ``motion.end_posture = "least_static_effort"``, which fixes the end).
     """
 
     kind: Literal["max_weight", "min_effort"] = "max_weight"
@@ -194,6 +204,7 @@ class Objective:
     w_weight: number(0.0, 1.0) = 0.85
     effort: Literal["range", "strength"] = "range"
     strength: Literal["dynamic", "constant"] = "dynamic"
+    w_end_discomfort: number(0.0, 10.0) = 0.0
 
     def __post_init__(self) -> None:
         if self.kind == "max_weight" and self.w_effort == 0 and self.w_weight == 0:
@@ -479,6 +490,10 @@ class LiftTask:
             if why:
                 raise InvalidFieldError("motion.end_posture", motion.end_posture,
                                         f"'free'; 'least_static_effort' needs {why}", source)
+            if self.objective.w_end_discomfort > 0:
+                raise InvalidFieldError("objective.w_end_discomfort", self.objective.w_end_discomfort,
+                                        "0 with motion.end_posture = 'least_static_effort' (that end posture is "
+                                        "fixed before the lift, so its discomfort cannot change)", source)
         if table.kind == "table":  # the box ends resting on the table
             if table.height_m > end.box_bottom_z_m + 1e-9:
                 raise InvalidFieldError("end.box_bottom_z_m", end.box_bottom_z_m,

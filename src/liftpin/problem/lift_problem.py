@@ -12,8 +12,10 @@ Decision vector ``x`` (size ``n_ctrl·(n + n_channels) + n_loads + 1``), in this
   (column by column, channels scaled as in ``P``), then ``T_up``, its duration [s]
   (:mod:`liftpin.problem.stand_up`).
 
-Parameters ``p = (c_effort, c_weight)`` weight the objective terms, so the runs of the Eq. 9 normalisation
-share one build: ``J = c_effort·∫ effort dt - c_weight·log(W + LOG_OFFSET_N)``, ``W`` the total box weight.
+Parameters ``p = (c_effort, c_weight, c_discomfort)`` weight the objective terms, so the runs of the Eq. 9
+normalisation share one build: ``J = c_effort·∫ effort dt - c_weight·log(W + LOG_OFFSET_N) + c_discomfort·D(q(T))``,
+``W`` the total box weight, ``D`` the joint-limit discomfort of the end posture (:mod:`liftpin.problem.discomfort`;
+a term of the objective only with ``objective.w_end_discomfort`` > 0).
 
 Node constraints (:mod:`liftpin.problem.constraints`, the modules the flavour lists) hold at every node of the
 grid: the objective nodes and the times some blocks ask for (``Block.times``) hold every block; the
@@ -38,6 +40,7 @@ from liftpin.exceptions import InvalidFieldError, UnknownNameError
 from liftpin.model import LoadedModel, load_model
 from liftpin.problem.blocks import Block, disable, stack
 from liftpin.problem.constraints import NODE_CONSTRAINTS
+from liftpin.problem.discomfort import discomfort
 from liftpin.problem.flavour import Flavour
 from liftpin.problem.nlp import BuiltNLP, GlobalTerms, NodeGroup, NodeTerms, build_named
 from liftpin.problem.refinement import Refinements, grid_excess, merged_grid, node_grid, refinement_times
@@ -58,6 +61,7 @@ SYMMETRY_RAD = 0.1  # 3D: |P_right - P_left| <= 0.1 rad on every paired joint's 
 MIRROR_RAD = SYMMETRY_RAD / 2
 WEIGHT_DIFFERENCE_N = (0.0, 20.0)  # 3D: 0 <= W_R - W_L <= 20 N (Eq. 12)
 GLOBAL_BLOCKS = ("static_start", "static_end", "box_start", "box_end")
+N_PARAMS = 3  # the objective weights p = (c_effort, c_weight, c_discomfort)
 STAND_UP_BLOCKS = ("stand_up_start", "stand_up_static_end")  # motion.stand_up only
 SPATIAL_GLOBAL_BLOCKS = ("kinematic_symmetry", "mirror_symmetry", "hand_load_difference")  # 3D only
 FLAVOURS = {"sagittal5": Sagittal, "sagittal10": Sagittal, "full40": Spatial}
@@ -296,7 +300,7 @@ class LiftProblem:
         shape = (sp.n_nodes * nz, lay.nx)
         a = sparse.csc_matrix((vals, (rows, cols)), shape=shape)
         e = sparse.csc_matrix((np.ones(len(e_rows)), (e_rows, np.zeros(len(e_rows), int))),
-                              shape=(sp.n_nodes * nz, 2))
+                              shape=(sp.n_nodes * nz, N_PARAMS))
         b = np.zeros((sp.n_nodes, nz))
         b[:, fl.nz_variables:] = fl.params.values  # the subject parameters, constant at every node
         return a, b.ravel(), e
@@ -487,8 +491,44 @@ class LiftProblem:
             disabled = disabled + tuple(b.name for b in blocks if b.name.startswith("experiment_posture"))
         disable(names, lbg, ubg, disabled, self.block_names | {b.name for b in blocks})
         weight = WEIGHT_SCALE_N * ca.sum1(x[self.layout.load_index])
-        f = -p[1] * ca.log(weight + LOG_OFFSET_N) + self.hold_effort(x, p, maps)
+        f = -p[1] * ca.log(weight + LOG_OFFSET_N) + self.hold_effort(x, p, maps) + self.end_discomfort(x, p)
         return GlobalTerms(f, g, lbg, ubg), names
+
+    def revolute_joints(self) -> list[str]:
+        """Every revolute independent joint of the flavour (the pelvis rotations included; not the pelvis
+        translations, nor an eliminated joint such as the sagittal10 pelvis tilt): the joints whose end angle
+        ``objective.w_end_discomfort`` prices and ``motion.end_range_margin_deg`` may hold."""
+        joints = {j.name: j for j in self.loaded.skeleton.joints}
+        return [n for n in self.flavour.independent if joints[n].kind == "revolute"]
+
+    def end_discomfort(self, x: ca.SX, p: ca.SX) -> ca.SX:
+        """``p[2] · D(q(T))``: the joint-limit discomfort (:func:`liftpin.problem.discomfort.discomfort`) of the
+        posture at t = T, the last control point of the clamped spline, over :meth:`revolute_joints`; nothing
+        (no term, so the problem is unchanged) when ``objective.w_end_discomfort`` is 0."""
+        if self.task.objective.w_end_discomfort == 0:
+            return ca.SX(0)
+        q_end, lower, upper = self.end_discomfort_joints(x)
+        return p[2] * discomfort(q_end, lower, upper)
+
+    def end_discomfort_joints(self, x) -> tuple[object, np.ndarray, np.ndarray]:
+        """``(q(T), lower, upper)`` of :meth:`revolute_joints` [rad]: their end angles in ``x`` (SX or NumPy) and
+        their ranges."""
+        lay, fl = self.layout, self.flavour
+        joints = {j.name: j for j in self.loaded.skeleton.joints}
+        names = self.revolute_joints()
+        idx = [lay.p_index(lay.n_ctrl - 1, fl.independent.index(n)) for n in names]
+        q_end = ca.vertcat(*[x[k] for k in idx]) if isinstance(x, ca.SX) else np.asarray(x, float)[idx]
+        return (q_end, np.array([joints[n].lower for n in names]), np.array([joints[n].upper for n in names]))
+
+    def end_discomfort_summary(self, x: np.ndarray) -> dict[str, object]:
+        """The end posture's joint-limit discomfort in ``x``, for the result (whether or not the objective prices
+        it): the weight ``w_end_discomfort`` (0: not in the objective), ``D`` and each joint's ``QU + QL`` (joints
+        above 1e-6 only)."""
+        q_end, lower, upper = self.end_discomfort_joints(x)
+        per = {n: discomfort(q_end[i : i + 1], lower[i : i + 1], upper[i : i + 1])
+               for i, n in enumerate(self.revolute_joints())}
+        return {"w_end_discomfort": self.task.objective.w_end_discomfort, "discomfort": float(sum(per.values())),
+                "joints": {n: v for n, v in per.items() if v > 1e-6}}
 
     def hold_effort(self, x: ca.SX, p: ca.SX, maps=None) -> ca.SX:
         """``motion.hold_end_s · c_effort · effort(s = 1)``: the static effort of the end posture over the holding
@@ -510,8 +550,7 @@ class LiftProblem:
         ``motion.end_range_margin_joints`` (in the flavour's order), or, when it is empty, every revolute
         independent joint (not the pelvis translations). A name that is not such a joint is refused, with the
         names allowed."""
-        joints = {j.name: j for j in self.loaded.skeleton.joints}
-        allowed = [n for n in self.flavour.independent if joints[n].kind == "revolute"]
+        allowed = self.revolute_joints()
         named = self.task.motion.end_range_margin_joints
         for name in named:
             if name not in allowed:
@@ -614,7 +653,7 @@ class LiftProblem:
         """The IPOPT solver and the names of all constraint rows (``<node label>:<name>`` then globals)."""
         lay = self.layout
         x = ca.SX.sym("x", lay.nx)
-        p = ca.SX.sym("p", 2)
+        p = ca.SX.sym("p", N_PARAMS)
         a, b, e = maps = self.node_maps()
         glob, glob_names = self.global_terms(x, p, maps)
         # the blocks held at every node of the NLP: the lift's, then the standing-up phase's (None: all of them)
