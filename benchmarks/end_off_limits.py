@@ -43,6 +43,23 @@ GROUPS = {"subject8_2d": (("spine_flexion",), ("knee_flexion",)),
           "subject8_3d": (("lumbar_flexion", "thoracic_flexion"), ("forearm_pronation_l", "forearm_pronation_r"))}
 
 
+def lead_cells(sol, reference_W: float | None) -> str:  # noqa: N803
+    """The row cells "W | vs the pipeline | vs experiment | T | ∫effort" of a solution (``reference_W``: the
+    pipeline's weight [N]; None for the pipeline's own row)."""
+    change = "-" if reference_W is None else f"{100.0 * (sol.weight_N / reference_W - 1.0):+.1f} %"
+    return (f"{sol.weight_N:.2f} | {change} | {100.0 * (sol.weight_N / EXPERIMENT_N - 1.0):+.1f} % | "
+            f"{sol.lift_time_s:.3f} | {lift_effort(sol):.4f}")
+
+
+def end_cells(name: str, sol, trusted: bool, t0: float) -> str:
+    """The row cells "end angles | at a range bound at t = T | trusted | time" of a solution of pipeline ``name``
+    (``t0``: the solve's start, ``time.perf_counter``)."""
+    end = sol.sample(np.array([1.0]))["q"][0]
+    angles = ", ".join(f"{n} {np.degrees(end[sol.joint_names.index(n)]):.1f}" for n in ANGLES[name])
+    return (f"{angles} | {bounds_text(sol.range_bounds['end'])} | {'yes' if trusted else 'NO: ' + sol.reason()} | "
+            f"{time.perf_counter() - t0:.0f} s")
+
+
 def run(name: str, margins: list[float]) -> list[str]:
     """The rows of pipeline ``name``: the pipeline (margin 0), one solve per margin [deg] (every joint held), then
     one per group of :data:`GROUPS` with the first margin (only that group held)."""
@@ -60,16 +77,10 @@ def run(name: str, margins: list[float]) -> list[str]:
                         f"{time.perf_counter() - t0:.0f} s |")
             print(rows[-1], flush=True)
             continue
-        lift = lift_effort(sol)
+        rows.append(f"| `{name}` | {label} | {lead_cells(sol, None if margin == 0 else reference_W)} | "
+                    f"{end_cells(name, sol, trusted, t0)} |")
         if margin == 0:
             reference_W = sol.weight_N
-        change = "-" if margin == 0 or reference_W is None else f"{100.0 * (sol.weight_N / reference_W - 1.0):+.1f} %"
-        end = sol.sample(np.array([1.0]))["q"][0]
-        angles = ", ".join(f"{n} {np.degrees(end[sol.joint_names.index(n)]):.1f}" for n in ANGLES[name])
-        rows.append(f"| `{name}` | {label} | {sol.weight_N:.2f} | {change} | "
-                    f"{100.0 * (sol.weight_N / EXPERIMENT_N - 1.0):+.1f} % | {sol.lift_time_s:.3f} | {lift:.4f} | "
-                    f"{angles} | {bounds_text(sol.range_bounds['end'])} | "
-                    f"{'yes' if trusted else 'NO: ' + sol.reason()} | {time.perf_counter() - t0:.0f} s |")
         print(rows[-1], flush=True)
     return rows
 

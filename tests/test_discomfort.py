@@ -15,11 +15,12 @@ from hypothesis import strategies as st
 
 from liftpin.exceptions import LiftpinError
 from liftpin.problem.discomfort import discomfort, joint_discomfort, limit_penalty
-from liftpin.problem.lift_problem import N_PARAMS, LiftProblem
+from liftpin.problem.lift_problem import LOG_OFFSET_N, N_PARAMS, LiftProblem
+from liftpin.problem.splines import trapezoid_weights
 from liftpin.solve import predict
 from liftpin.subject import reference_subject
 from liftpin.task import task_from_dict
-from tests.tasks import small_2d_lift, solved_small_2d_lift
+from tests.tasks import small_2d_lift, small_3d_lift, solved_small_2d_lift
 
 
 def test_penalty_is_one_at_the_limit_and_vanishes_beyond_a_tenth_of_the_range() -> None:
@@ -49,8 +50,9 @@ def test_joint_discomfort_is_mirror_symmetric_and_bounded(lower: float, span: fl
 
 
 def test_a_range_must_be_positive() -> None:
-    with pytest.raises(ValueError, match="upper > lower"):
-        joint_discomfort(0.0, 1.0, 1.0)
+    for lower, upper in ((1.0, 1.0), (1.0, 0.5), (-math.inf, 1.0), (0.0, math.nan)):
+        with pytest.raises(ValueError, match="upper > lower"):
+            joint_discomfort(0.0, lower, upper)
 
 
 def _problem(w: float) -> LiftProblem:
@@ -70,8 +72,8 @@ def test_the_term_is_absent_at_weight_zero_and_p2_times_d_otherwise(rng) -> None
     f = ca.Function("f", [x, p], [prob.global_terms(x, p)[0].f])
     lay, fl = prob.layout, prob.flavour
     joints = {j.name: j for j in prob.loaded.skeleton.joints}
-    held = prob.revolute_joints()
-    assert "pelvis_tilt" not in held and not any(n.startswith("pelvis_t") for n in held)
+    held = prob.discomfort_joints()
+    assert not any(n.startswith("pelvis") for n in held)
     assert {"spine_flexion", "knee_flexion", "hip_flexion"} <= set(held)
     lbx, ubx = prob.bounds()
     for _ in range(3):
@@ -86,6 +88,32 @@ def test_the_term_is_absent_at_weight_zero_and_p2_times_d_otherwise(rng) -> None
         summary = prob.end_discomfort_summary(xv)
         assert summary["discomfort"] == pytest.approx(expected, rel=1e-12)
         assert summary["joints"]["spine_flexion"] >= 1.0 - 1e-12
+
+
+def test_the_virtual_pelvis_rotations_are_not_priced() -> None:
+    """full40: every revolute spline joint but the three pelvis rotations, whose ±90° bounds are no anatomical
+    range; the end margin still holds all of them."""
+    data = small_3d_lift("discomfort_3d")
+    data["objective"] = dict(data["objective"], w_end_discomfort=0.1)
+    prob = LiftProblem(task_from_dict(data), reference_subject())
+    priced, margin = prob.discomfort_joints(), prob.revolute_joints()
+    assert set(margin) - set(priced) == {"pelvis_tilt", "pelvis_list", "pelvis_rotation"}
+    assert {"lumbar_flexion", "thoracic_flexion", "knee_flexion_r", "forearm_pronation_l"} <= set(priced)
+
+
+def test_refused_when_every_priced_joint_is_fixed_at_the_end() -> None:
+    data = small_2d_lift("all_fixed")
+    data["objective"] = dict(data["objective"], w_end_discomfort=0.1)
+    prob = LiftProblem(task_from_dict(small_2d_lift("names")), reference_subject())
+    joints = {j.name: j for j in prob.loaded.skeleton.joints}
+    fixed = {n: (joints[n].lower + joints[n].upper) / 2 for n in prob.discomfort_joints()}
+    data["motion"] = dict(data["motion"], end_posture_rad=fixed)
+    with pytest.raises(LiftpinError) as err:
+        LiftProblem(task_from_dict(data), reference_subject())
+    assert "objective.w_end_discomfort" in str(err.value) and "end_posture_rad" in str(err.value)
+    fixed.pop("knee_flexion")  # one joint left free: allowed
+    data["motion"]["end_posture_rad"] = fixed
+    LiftProblem(task_from_dict(data), reference_subject())
 
 
 def test_refused_when_the_end_posture_is_fixed_before_the_lift() -> None:
@@ -106,8 +134,9 @@ def test_refused_when_the_end_posture_is_fixed_before_the_lift() -> None:
 
 def test_the_coarse_reference_lift_ends_off_the_spine_limit_with_the_term() -> None:
     """The coarse 2D reference (tests/tasks.py) ends with the spine on its flexion limit; with w = 0.1 (Eq. 9's
-    normalised units) it ends with no joint within 0.5° of a range limit, trusted. The reported discomfort equals
-    the formula applied to the end angles of the output trajectories."""
+    normalised units) it ends with no joint within 0.5° of a range limit, trusted. The normalisation runs A and B
+    leave the term out (the same normalisation as without it), the objective is Eq. 9 + 0.1 · D, and the reported
+    discomfort equals the formula applied to the end angles of the output trajectories."""
     _, plain = solved_small_2d_lift()
     assert plain.success and plain.end_discomfort["w_end_discomfort"] == 0.0
     assert plain.end_discomfort["discomfort"] >= 1.0 - 1e-6  # the spine on its limit
@@ -118,12 +147,19 @@ def test_the_coarse_reference_lift_ends_off_the_spine_limit_with_the_term() -> N
     sol = predict(task)
     assert sol.success, sol.reason()
     assert sol.range_bounds["end"] == []
+    for key in ("effort_A", "effort_B", "weight_A_N", "weight_B_N", "c_effort", "c_weight"):
+        assert sol.normalization[key] == pytest.approx(plain.normalization[key], rel=1e-9, abs=1e-12), key
+    norm = sol.normalization
+    assert norm["c_discomfort"] == 0.1 and "c_discomfort" not in plain.normalization
+    effort = sol.lift_time_s * float(trapezoid_weights(sol.node_s) @ sol.node_trajectories["effort"].ravel())
+    eq9 = norm["c_effort"] * effort - norm["c_weight"] * math.log(sol.weight_N + LOG_OFFSET_N)
+    assert sol.objective == pytest.approx(eq9 + 0.1 * sol.end_discomfort["discomfort"], rel=1e-9)
     prob = LiftProblem(task, reference_subject())
     joints = {j.name: j for j in prob.loaded.skeleton.joints}
+    names = prob.discomfort_joints()
     end = sol.trajectories["q"][-1]
-    recomputed = discomfort(np.array([end[sol.joint_names.index(n)] for n in prob.revolute_joints()]),
-                            np.array([joints[n].lower for n in prob.revolute_joints()]),
-                            np.array([joints[n].upper for n in prob.revolute_joints()]))
+    recomputed = discomfort(np.array([end[sol.joint_names.index(n)] for n in names]),
+                            np.array([joints[n].lower for n in names]), np.array([joints[n].upper for n in names]))
     assert sol.end_discomfort["discomfort"] == pytest.approx(recomputed, rel=1e-6, abs=1e-12)
     assert sol.end_discomfort["w_end_discomfort"] == 0.1
-    assert 0.0 < sol.end_discomfort["discomfort"] < 0.2  # each joint at least about 7 % of its range inside
+    assert 0.0 < sol.end_discomfort["discomfort"] < 0.2  # every joint more than 5 % of its range inside

@@ -42,8 +42,8 @@ from liftpin.subject import Subject, load_subject
 from liftpin.task import DEFAULT_INITIAL_LIFT_TIMES_S, DEFAULT_INITIAL_WEIGHT_N, LiftTask
 
 TIE_BREAK = 1e-3
-EFFORT_ALONE = [1.0, 0.0, 0.0]  # the objective weights p of the effort integral alone (see LiftProblem)
-WEIGHT_ALONE = [TIE_BREAK, 1.0, 0.0]  # ... of the weight alone, effort as a tie-break (run B of Eq. 9)
+EFFORT_ALONE_P = [1.0, 0.0, 0.0]  # the objective weights p of the effort integral alone (see LiftProblem)
+WEIGHT_ALONE_P = [TIE_BREAK, 1.0, 0.0]  # ... of the weight alone, effort as a tie-break (run B of Eq. 9)
 # a constraint row is reported active when it is within ACTIVE_TOL of a bound (rows are normalised: 1e-4 relative
 # strength, 0.1 mm) and its multiplier is non-zero (IPOPT stops with slacks of about mu / multiplier)
 ACTIVE_TOL = 1e-4
@@ -398,18 +398,18 @@ def solve_sequence(built, x0: np.ndarray | list[tuple[float, np.ndarray]], lbx: 
         return runs[-1]
 
     if task.objective.kind == "min_effort":
-        step("min effort", x0, _min_effort_weights(task))
+        step("min effort", x0, _min_effort_p(task))
         return runs, {}, built, None
     runs, run_a, run_b, built = _runs_a_and_b("", built, x0, lbx, ubx, prob, log, refine)
     w_a, w_b = prob.layout.weight_N(run_a.x), prob.layout.weight_N(run_b.x)
-    e_a, e_b = (float(built.functions["f"](r.x, EFFORT_ALONE)) for r in (run_a, run_b))
+    e_a, e_b = (float(built.functions["f"](r.x, EFFORT_ALONE_P)) for r in (run_a, run_b))
     norm = {"effort_A": e_a, "effort_B": e_b, "weight_A_N": w_a, "weight_B_N": w_b}
     if not (run_a.converged and run_b.converged) or e_b <= e_a or w_b <= w_a:
         return runs, norm, built, (
             f"the normalisation runs of Eq. 9 did not give a usable range (run A: {run_a.status}, run B: "
             f"{run_b.status}; effort A {e_a:.4g}, B {e_b:.4g}; weight A {w_a:.4g} N, B {w_b:.4g} N)")
     norm.update(_eq9_weights(task, norm))
-    step("C: Eq. 9", run_b.x, _eq9_parameters(norm))
+    step("C: Eq. 9", run_b.x, _eq9_p(norm))
     return runs, norm, built, None
 
 
@@ -420,9 +420,9 @@ def _runs_a_and_b(tag: str, built, x0: np.ndarray, lbx: np.ndarray, ubx: np.ndar
     the heaviest box: when B fails it is repeated once from ``x0`` on A's grid, the failed runs kept in the log,
     marked superseded. ``tag`` follows the run labels (``" from W0 = …"`` for one of several starts). Returns the
     runs, A's and B's last runs and the last built problem."""
-    runs, built = _run_refined(f"A: min effort{tag}", built, x0, EFFORT_ALONE, lbx, ubx, log, refine)
+    runs, built = _run_refined(f"A: min effort{tag}", built, x0, EFFORT_ALONE_P, lbx, ubx, log, refine)
     run_a, grid_a, built_a = runs[-1], prob.grid, built
-    mine, built = _run_refined(f"B: max weight{tag}", built, run_a.x, WEIGHT_ALONE, lbx, ubx, log, refine)
+    mine, built = _run_refined(f"B: max weight{tag}", built, run_a.x, WEIGHT_ALONE_P, lbx, ubx, log, refine)
     if not mine[-1].converged:
         for r in mine:
             r.superseded = True
@@ -430,7 +430,7 @@ def _runs_a_and_b(tag: str, built, x0: np.ndarray, lbx: np.ndarray, ubx: np.ndar
         runs += mine
         prob.set_grid(grid_a)
         mine, built = _run_refined(f"B: max weight{tag} (from the initial guess)", built_a, x0,
-                                   WEIGHT_ALONE, lbx, ubx, log, refine)
+                                   WEIGHT_ALONE_P, lbx, ubx, log, refine)
     return runs + mine, run_a, mine[-1], built
 
 
@@ -444,13 +444,13 @@ def _eq9_weights(task: LiftTask, norm: dict) -> dict[str, float]:
             **({"c_discomfort": task.objective.w_end_discomfort} if task.objective.w_end_discomfort > 0 else {})}
 
 
-def _eq9_parameters(norm: dict) -> list[float]:
+def _eq9_p(norm: dict) -> list[float]:
     """The objective weights ``p`` of run C (Eq. 9 under the normalisation ``norm``), with the end posture's
     discomfort weight when the task has one (``objective.w_end_discomfort``, in Eq. 9's normalised units)."""
     return [norm["c_effort"], norm["c_weight"], norm.get("c_discomfort", 0.0)]
 
 
-def _min_effort_weights(task: LiftTask) -> list[float]:
+def _min_effort_p(task: LiftTask) -> list[float]:
     """The objective weights ``p`` of a ``min_effort`` run: the effort integral, plus the end posture's discomfort
     (``objective.w_end_discomfort`` [s], 0 without it)."""
     return [1.0, 0.0, task.objective.w_end_discomfort]
@@ -468,7 +468,7 @@ def _best_start(built, starts: list[tuple[float, float, np.ndarray]], lbx: np.nd
     tried = []
     for _w0, t0, x0 in starts:
         prob.set_grid(grid0)
-        mine, built_k = _run_refined(f"min effort from T0 = {t0:g} s", built0, x0, _min_effort_weights(prob.task),
+        mine, built_k = _run_refined(f"min effort from T0 = {t0:g} s", built0, x0, _min_effort_p(prob.task),
                                      lbx, ubx, log, refine)
         tried.append(_finished_start(prob, mine, built_k, {"initial_lift_time_s": t0}))
     best = _keep_best(prob, tried)
@@ -529,8 +529,8 @@ def _best_start_max_weight(built, starts: list[tuple[float, float, np.ndarray]],
         runs, run_a, run_b, built_k = _runs_a_and_b(f" from {tag}", built0, x0, lbx, ubx, prob, log, refine)
         f = built_k.functions["f"]
         firsts.append({"tag": tag, "w0": w0, "t0": t0, "a": run_a, "b": run_b, "runs": runs, "built": built_k,
-                       "grid": prob.grid, "effort_A": float(f(run_a.x, EFFORT_ALONE)),
-                       "effort_B": float(f(run_b.x, EFFORT_ALONE)), "weight_A_N": lay.weight_N(run_a.x),
+                       "grid": prob.grid, "effort_A": float(f(run_a.x, EFFORT_ALONE_P)),
+                       "effort_B": float(f(run_b.x, EFFORT_ALONE_P)), "weight_A_N": lay.weight_N(run_a.x),
                        "weight_B_N": lay.weight_N(run_b.x)})
     with_a = [c for c in firsts if c["a"].converged]
     with_b = [c for c in firsts if c["b"].converged]
@@ -560,7 +560,7 @@ def _best_start_max_weight(built, starts: list[tuple[float, float, np.ndarray]],
         if failure is None and c["b"].converged:
             prob.set_grid(c["grid"])
             mine, built_k = _run_refined(f"C: Eq. 9 from {c['tag']}", c["built"], c["b"].x,
-                                         _eq9_parameters(norm), lbx, ubx, log, refine)
+                                         _eq9_p(norm), lbx, ubx, log, refine)
             c["runs"] += mine
             record = _finished_start(prob, c["runs"], built_k, summary)
             record["summary"]["weight_N"] = lay.weight_N(mine[-1].x)
@@ -741,7 +741,7 @@ def _solution(prob: LiftProblem, built, runs: list[SolverRun], norm: dict, failu
     task = prob.task
     names = built.names
     final = runs[-1]
-    g = np.array(built.functions["g"](final.x, EFFORT_ALONE)).ravel()
+    g = np.array(built.functions["g"](final.x, EFFORT_ALONE_P)).ravel()
     viol = violations(g, built.lbg, built.ubg, names)
     check = prob.check(final.x)
     between = [Violation(*v) for v in check.pop("beyond_tolerance")]

@@ -191,12 +191,14 @@ class Objective:
     ``w_end_discomfort`` (default 0: the papers' objectives, unchanged) adds ``w · D(q(T))``, the joint-limit
     discomfort of the posture at t = T (the set-down, or the end of a held lift): the penalty terms of the joint
     discomfort function of Yang et al. (2004), 1 per joint at a range limit, 0.21 at 5 % of its range inside it,
-    about 0 beyond 10 % (:mod:`liftpin.problem.discomfort`, where the sources are), summed over every revolute
-    independent joint. Its unit is that of the objective: for ``max_weight``, Eq. 9's normalised units (each of
-    its two terms spans ``w_effort`` or ``w_weight`` between the normalisation runs; the runs A and B leave the
-    term out, so the normalisation is the papers'); for ``min_effort``, seconds of the effort integral. The weight
-    is a modelling choice with no published value for lifting: a user's setting, not a calibration. It needs a
-    free end posture (not ``motion.end_posture = "least_static_effort"``, which fixes the end).
+    0.0018 at 10 %, below 1e-6 beyond 15 % (:mod:`liftpin.problem.discomfort`, where the sources are), summed over
+    every revolute independent joint but the virtual pelvis rotations. Its unit is that of the objective: for
+    ``max_weight``, Eq. 9's normalised units (each of its two terms spans ``w_effort`` or ``w_weight`` between the
+    normalisation runs; the runs A and B leave the term out, so the normalisation is the papers'); for
+    ``min_effort``, seconds of the effort integral. The weight is a modelling choice with no published value for
+    lifting: a user's setting, not a calibration. It needs a free end posture (not ``motion.end_posture =
+    "least_static_effort"``, which fixes the end, nor a ``motion.end_posture_rad`` that fixes every joint it
+    prices).
     """
 
     kind: Literal["max_weight", "min_effort"] = "max_weight"

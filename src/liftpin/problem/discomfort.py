@@ -10,11 +10,18 @@ J. Yang is a co-author of Zaman et al. (2021), the source of Eq. 9. For each joi
 
     QU = (0.5 sin(5 (qᵁ - q)/(qᵁ - qᴸ) + π/2) + 0.5)^100,   QL = (0.5 sin(5 (q - qᴸ)/(qᵁ - qᴸ) + π/2) + 0.5)^100
 
-(the book prints 1.571 for π/2). Each is 1 at its limit, 0.21 at 5 % of the range inside it, 0.0018 at 10 % and
-below 1e-9 beyond 20 %: a smooth penalty confined to the last tenth of the range, the part of the discomfort
-function that, in the book's words, keeps joints from being "extended to their limits". The function's other
-term (the squared distance from a neutral posture, with joint weights given for the Santos upper body only) is
-not used: there are no weights for these models' joints.
+(the book prints 1.571 for π/2). Each is 1 at its limit, 0.21 at 5 % of the range inside it, 0.0018 at 10 %,
+below 1e-6 beyond 15 % and below 1e-9 beyond 20 %: a smooth penalty confined to the last tenth of the range, the
+part of the discomfort function that, in the book's words, keeps joints from being "extended to their limits". The
+function's other term (the squared distance from a neutral posture, with joint weights given for the Santos upper
+body only) is not used: there are no weights for these models' joints.
+
+Two properties of the shape (``cos(2.5 r)^200``, by the half-angle identity): its slope is 0 exactly at the limit
+(it is largest about 2.8 % of the range inside), so a posture exactly on a limit is a stationary point of the
+term; the hard joint bounds hold the range, and IPOPT's interior start (its ``bound_push``, about 1 % of a range
+here) begins every cold run inside it, where the term pushes inward. It also falls again beyond the limit, which
+the bounds never let a joint reach. In the sagittal5 model of Ayoub (1998) the hip joint carries the hip and the
+spine ranges added together (``skeletons/sagittal5.py``), so its penalty is that of the combined range.
 
 ``D(q) = Σ (QU + QL)`` over the joints held, dimensionless (0 for a posture well inside every range; 1 per joint at
 a limit). Functions take and return NumPy or CasADi values alike.
@@ -28,7 +35,7 @@ import casadi as ca
 import numpy as np
 
 EXPONENT = 100  # the penalty's power (Eqs. 3.14-3.15)
-FREQUENCY = 5.0  # [1/range] the sine's factor on the normalised distance from the limit
+FREQUENCY = 5.0  # the sine's factor on the normalised (dimensionless) distance from the limit
 
 
 def limit_penalty(r):
@@ -41,8 +48,8 @@ def limit_penalty(r):
 def joint_discomfort(q, lower: float, upper: float):
     """``QU + QL`` of one joint at angle ``q`` [rad] with range ``[lower, upper]`` [rad]: 1 at either limit."""
     span = upper - lower
-    if not span > 0:
-        raise ValueError(f"a joint range needs upper > lower (got [{lower}, {upper}])")
+    if not (math.isfinite(span) and span > 0):
+        raise ValueError(f"a joint range needs finite limits with upper > lower (got [{lower}, {upper}])")
     return limit_penalty((upper - q) / span) + limit_penalty((q - lower) / span)
 
 

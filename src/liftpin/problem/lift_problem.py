@@ -40,7 +40,7 @@ from liftpin.exceptions import InvalidFieldError, UnknownNameError
 from liftpin.model import LoadedModel, load_model
 from liftpin.problem.blocks import Block, disable, stack
 from liftpin.problem.constraints import NODE_CONSTRAINTS
-from liftpin.problem.discomfort import discomfort
+from liftpin.problem.discomfort import discomfort, joint_discomfort
 from liftpin.problem.flavour import Flavour
 from liftpin.problem.nlp import BuiltNLP, GlobalTerms, NodeGroup, NodeTerms, build_named
 from liftpin.problem.refinement import Refinements, grid_excess, merged_grid, node_grid, refinement_times
@@ -184,6 +184,16 @@ class LiftProblem:
         # solve before the runs); None: the end is free within the joint ranges
         self.fixed_end: np.ndarray | None = None
         self.set_constraint_times({})
+        self._check_discomfort()
+
+    def _check_discomfort(self) -> None:
+        """Refuse ``objective.w_end_discomfort`` when ``motion.end_posture_rad`` fixes every joint it prices (the
+        term would be a constant), naming them."""
+        w, names = self.task.objective.w_end_discomfort, self.discomfort_joints()
+        if w > 0 and set(names) <= set(self.task.motion.end_posture_rad):
+            raise InvalidFieldError("objective.w_end_discomfort", w,
+                                    f"0 when motion.end_posture_rad fixes every joint it prices in {self.name} "
+                                    f"({', '.join(names)}): their end angles cannot change")
 
     @property
     def name(self) -> str:
@@ -496,14 +506,21 @@ class LiftProblem:
 
     def revolute_joints(self) -> list[str]:
         """Every revolute independent joint of the flavour (the pelvis rotations included; not the pelvis
-        translations, nor an eliminated joint such as the sagittal10 pelvis tilt): the joints whose end angle
-        ``objective.w_end_discomfort`` prices and ``motion.end_range_margin_deg`` may hold."""
+        translations, nor an eliminated joint such as the sagittal10 pelvis tilt): the joints
+        ``motion.end_range_margin_deg`` may hold."""
         joints = {j.name: j for j in self.loaded.skeleton.joints}
         return [n for n in self.flavour.independent if joints[n].kind == "revolute"]
 
+    def discomfort_joints(self) -> list[str]:
+        """The joints whose end angle ``objective.w_end_discomfort`` prices: :meth:`revolute_joints` without the
+        virtual ones (the full40 pelvis rotations, whose ±90° bounds keep the body near its start and are no
+        anatomical range, ``skeletons/ranges.py``)."""
+        joints = {j.name: j for j in self.loaded.skeleton.joints}
+        return [n for n in self.revolute_joints() if not joints[n].source.startswith("virtual DOF")]
+
     def end_discomfort(self, x: ca.SX, p: ca.SX) -> ca.SX:
         """``p[2] · D(q(T))``: the joint-limit discomfort (:func:`liftpin.problem.discomfort.discomfort`) of the
-        posture at t = T, the last control point of the clamped spline, over :meth:`revolute_joints`; nothing
+        posture at t = T, the last control point of the clamped spline, over :meth:`discomfort_joints`; nothing
         (no term, so the problem is unchanged) when ``objective.w_end_discomfort`` is 0."""
         if self.task.objective.w_end_discomfort == 0:
             return ca.SX(0)
@@ -511,11 +528,11 @@ class LiftProblem:
         return p[2] * discomfort(q_end, lower, upper)
 
     def end_discomfort_joints(self, x) -> tuple[object, np.ndarray, np.ndarray]:
-        """``(q(T), lower, upper)`` of :meth:`revolute_joints` [rad]: their end angles in ``x`` (SX or NumPy) and
+        """``(q(T), lower, upper)`` of :meth:`discomfort_joints` [rad]: their end angles in ``x`` (SX or NumPy) and
         their ranges."""
         lay, fl = self.layout, self.flavour
         joints = {j.name: j for j in self.loaded.skeleton.joints}
-        names = self.revolute_joints()
+        names = self.discomfort_joints()
         idx = [lay.p_index(lay.n_ctrl - 1, fl.independent.index(n)) for n in names]
         q_end = ca.vertcat(*[x[k] for k in idx]) if isinstance(x, ca.SX) else np.asarray(x, float)[idx]
         return (q_end, np.array([joints[n].lower for n in names]), np.array([joints[n].upper for n in names]))
@@ -525,8 +542,8 @@ class LiftProblem:
         it): the weight ``w_end_discomfort`` (0: not in the objective), ``D`` and each joint's ``QU + QL`` (joints
         above 1e-6 only)."""
         q_end, lower, upper = self.end_discomfort_joints(x)
-        per = {n: discomfort(q_end[i : i + 1], lower[i : i + 1], upper[i : i + 1])
-               for i, n in enumerate(self.revolute_joints())}
+        per = {n: float(joint_discomfort(q_end[i], lower[i], upper[i]))
+               for i, n in enumerate(self.discomfort_joints())}
         return {"w_end_discomfort": self.task.objective.w_end_discomfort, "discomfort": float(sum(per.values())),
                 "joints": {n: v for n, v in per.items() if v > 1e-6}}
 
