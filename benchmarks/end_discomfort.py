@@ -10,15 +10,19 @@ constraint: nothing holds the end off the limits. The weight has no published va
 shown, by default a decade either side of Eq. 9's own effort weight (w1 = 0.15): a weight is a user's setting, not
 a calibration.
 
+In 2D, Eq. 9 and the middle weight are also solved from six initial guesses (``solver.initial_weights_N`` ×
+``solver.initial_lift_times_s``, the stand_up study's, one Eq. 9 normalisation for all, the lowest clean objective
+kept), with the range of the six starts' weights: how much the end family depends on the start.
+
 Each row: the weight, its change against the pipeline and against the experiment (233.73 N), the lift time, the
 lift's effort integral (``∫ Σ(τ/(τᵁ−τᴸ))² dt`` [s]), ``D`` at t = T and the joints that carry it, the end angles of
 the sagittal joints, the joints at a range bound at t = T (within 0.5°, with liftpin's static test), whether the
 result is trusted, and the time. No parameter is fitted to the experiment.
 
-Run: ``python benchmarks/end_discomfort.py [--3d] [--weights 0.015 0.15 1.5] [--no-readme]`` (2D about 30 s a solve
-here; ``--3d`` adds the 3D pipeline and its first three weights, 10-20 min a solve). Prints a markdown table and
-rewrites the README between ``<!-- end_discomfort:start -->`` and ``<!-- end_discomfort:end -->`` (refuses when the
-markers are missing).
+Run: ``python benchmarks/end_discomfort.py [--3d] [--weights 0.015 0.15 1.5] [--no-readme]`` (2D about 30 s a
+solve here, the six-start rows about 2.5 min each; ``--3d`` adds the 3D pipeline and its first three weights,
+10-20 min a solve). Prints a markdown table and rewrites the README between ``<!-- end_discomfort:start -->`` and
+``<!-- end_discomfort:end -->`` (refuses when the markers are missing).
 """
 
 from __future__ import annotations
@@ -26,22 +30,27 @@ from __future__ import annotations
 import argparse
 import sys
 import time
+from collections.abc import Sequence
 
 from end_off_limits import end_cells, lead_cells
 from readme_blocks import machine, read_block, tree_commit, write_block
-from stand_up import attempt, variant
+from stand_up import SIX_STARTS, attempt, variant
 
 SPATIAL_WEIGHTS = 3  # the 3D rows: the pipeline and the first three weights (a 3D solve takes 10-20 min here)
 
 
-def run(name: str, weights: list[float]) -> list[str]:
-    """The rows of pipeline ``name``: the pipeline (weight 0), then one solve per weight."""
+def run(name: str, weights: Sequence[float], six_starts: Sequence[float] = ()) -> list[str]:
+    """The rows of pipeline ``name``: the pipeline (weight 0), one solve per weight, then one solve from the six
+    starts of the stand_up study (:data:`stand_up.SIX_STARTS`) per weight of ``six_starts``, with the spread of the
+    six starts' weights."""
     rows: list[str] = []
     reference_W = None
-    for w in [0.0, *weights]:
+    for w, solver in [(0.0, {}), *((w, {}) for w in weights), *((w, SIX_STARTS) for w in six_starts)]:
         label = "the pipeline (Eq. 9)" if w == 0 else f"+ end discomfort, w = {w:g}"
+        if solver:
+            label = ("Eq. 9" if w == 0 else f"w = {w:g}") + ", six starts (kept; all six: W range)"
         t0 = time.perf_counter()
-        sol, trusted, error = attempt(variant(name, {}, {}, {"w_end_discomfort": float(w)}))
+        sol, trusted, error = attempt(variant(name, {}, solver, {"w_end_discomfort": float(w)}))
         if sol is None:
             rows.append(f"| `{name}` | {label} | - | - | - | - | - | - | - | - | NO: {error} | "
                         f"{time.perf_counter() - t0:.0f} s |")
@@ -50,9 +59,13 @@ def run(name: str, weights: list[float]) -> list[str]:
         parts = ", ".join(f"{n} {v:.3g}" for n, v in sorted(sol.end_discomfort["joints"].items(),
                                                            key=lambda kv: -kv[1]))
         disc = f"{sol.end_discomfort['discomfort']:.3g}" + (f" ({parts})" if parts else "")
-        rows.append(f"| `{name}` | {label} | {lead_cells(sol, None if w == 0 else reference_W)} | {disc} | "
+        if solver:
+            ws = [st["weight_N"] for st in sol.starts if st.get("weight_N") is not None]
+            label += f": {min(ws):.2f}-{max(ws):.2f} N" if ws else ": no start reached run C"
+        first = w == 0 and not solver
+        rows.append(f"| `{name}` | {label} | {lead_cells(sol, None if first else reference_W)} | {disc} | "
                     f"{end_cells(name, sol, trusted, t0)} |")
-        if w == 0:
+        if first:
             reference_W = sol.weight_N
         print(rows[-1], flush=True)
     return rows
@@ -74,7 +87,7 @@ def main() -> int:
     rows = ["| case | variant | W [N] | vs the pipeline | vs experiment | T [s] | ∫effort [s] | D at t = T | "
             "end angles [°] | at a range bound at t = T | trusted | time |",
             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
-    rows += run("subject8_2d", args.weights)
+    rows += run("subject8_2d", args.weights, [0.0, args.weights[len(args.weights) // 2]])
     if args.spatial:
         rows += run("subject8_3d", args.weights[:SPATIAL_WEIGHTS])
     body = (f"Generated by `python benchmarks/end_discomfort.py{' --3d' if args.spatial else ''}` at commit {commit} "
