@@ -65,8 +65,9 @@ def test_the_term_is_absent_at_weight_zero_and_p2_times_d_otherwise(rng) -> None
     """At weight 0 the objective does not depend on p[2] (the papers' problem, unchanged); with a weight it is
     p[2] · Σ (QU + QL) of the last control point over every revolute independent joint (the pelvis translations
     left out), recomputed here from the joint ranges of the skeleton."""
-    x, p = ca.SX.sym("x", _problem(0.0).layout.nx), ca.SX.sym("p", N_PARAMS)
-    off = _problem(0.0).global_terms(x, p)[0].f
+    plain = _problem(0.0)
+    x, p = ca.SX.sym("x", plain.layout.nx), ca.SX.sym("p", N_PARAMS)
+    off = plain.global_terms(x, p)[0].f
     assert not ca.depends_on(off, p[2])
     prob = _problem(0.3)
     f = ca.Function("f", [x, p], [prob.global_terms(x, p)[0].f])

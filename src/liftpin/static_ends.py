@@ -205,7 +205,7 @@ def range_bounds(prob, x: np.ndarray, margin: float = FORCED_MARGIN_RAD) -> dict
     eliminated joint, not tested) and ``why`` (what stops it further inside: the binding constraints in words in
     2D). See the module docstring. The checks are many small solves of 150 IPOPT iterations at most."""
     fl = prob.flavour
-    joints = {j.name: j for j in prob.loaded.skeleton.joints}
+    joints = prob.joint_specs
     names = list(prob.loaded.model.names[1:])
     q = np.asarray(prob.sample(x, np.array([0.0, 1.0]))["q"])
     out = {}

@@ -139,6 +139,7 @@ class LiftProblem:
         shared = task.solver.share_structure if shared is None else shared
         loaded = loaded or load_model(task.study.model, subject)
         self.task, self.subject, self.loaded = task, subject, loaded
+        self.joint_specs = {j.name: j for j in loaded.skeleton.joints}  # the skeleton's joints by name
         self.flavour: Flavour = FLAVOURS[loaded.name](task, subject, loaded, shared)
         self.flavour.check_options()
         fl, sv = self.flavour, task.solver
@@ -461,7 +462,7 @@ class LiftProblem:
         trunk, lumbar and thoracic bending at opposite range limits, at almost no effort). Empty in 2D."""
         if self.flavour.kind != "spatial":
             return []
-        joints = {j.name: j for j in self.loaded.skeleton.joints}
+        joints = self.joint_specs
         out = []
         for k, name in enumerate(self.flavour.independent):
             j = joints[name]
@@ -508,14 +509,14 @@ class LiftProblem:
         """Every revolute independent joint of the flavour (the pelvis rotations included; not the pelvis
         translations, nor an eliminated joint such as the sagittal10 pelvis tilt): the joints
         ``motion.end_range_margin_deg`` may hold."""
-        joints = {j.name: j for j in self.loaded.skeleton.joints}
+        joints = self.joint_specs
         return [n for n in self.flavour.independent if joints[n].kind == "revolute"]
 
     def discomfort_joints(self) -> list[str]:
         """The joints whose end angle ``objective.w_end_discomfort`` prices: :meth:`revolute_joints` without the
         virtual ones (the full40 pelvis rotations, whose ±90° bounds keep the body near its start and are no
         anatomical range, ``skeletons/ranges.py``)."""
-        joints = {j.name: j for j in self.loaded.skeleton.joints}
+        joints = self.joint_specs
         return [n for n in self.revolute_joints() if not joints[n].source.startswith("virtual DOF")]
 
     def end_discomfort(self, x: ca.SX, p: ca.SX) -> ca.SX:
@@ -531,7 +532,7 @@ class LiftProblem:
         """``(q(T), lower, upper)`` of :meth:`discomfort_joints` [rad]: their end angles in ``x`` (SX or NumPy) and
         their ranges."""
         lay, fl = self.layout, self.flavour
-        joints = {j.name: j for j in self.loaded.skeleton.joints}
+        joints = self.joint_specs
         names = self.discomfort_joints()
         idx = [lay.p_index(lay.n_ctrl - 1, fl.independent.index(n)) for n in names]
         q_end = ca.vertcat(*[x[k] for k in idx]) if isinstance(x, ca.SX) else np.asarray(x, float)[idx]
@@ -614,7 +615,7 @@ class LiftProblem:
         them)."""
         lay, task, fl = self.layout, self.task, self.flavour
         lbx, ubx = np.full(lay.nx, -np.inf), np.full(lay.nx, np.inf)
-        joints = {j.name: j for j in self.loaded.skeleton.joints}
+        joints = self.joint_specs
         for j, name in enumerate(fl.independent):
             for i in range(lay.n_ctrl):
                 lbx[lay.p_index(i, j)], ubx[lay.p_index(i, j)] = joints[name].lower, joints[name].upper

@@ -52,7 +52,7 @@ class StandUp:
         self.prob = prob
         self.objective_s = np.linspace(0.0, 1.0, N_NODES)
         fl = prob.flavour
-        joints = {j.name: j for j in prob.loaded.skeleton.joints}
+        joints = prob.joint_specs
         self.upright = [k for k, name in enumerate(fl.independent)
                         if joints[name].kind == "revolute" and not name.startswith(ARM_PREFIXES)]
         self.held = np.array([b not in BOX_BLOCKS for b in prob._row_block])
@@ -138,7 +138,7 @@ class StandUp:
         """Joint ranges on ``R``, the upright end (0 rad) and the phase's time bounds, in place."""
         prob = self.prob
         lay, mo = prob.layout, prob.task.motion
-        joints = {j.name: j for j in prob.loaded.skeleton.joints}
+        joints = prob.joint_specs
         for j, name in enumerate(prob.flavour.independent):
             for i in range(N_CTRL):
                 lbx[lay.r_index(i, j)], ubx[lay.r_index(i, j)] = joints[name].lower, joints[name].upper
