@@ -1,9 +1,11 @@
 """The reference predictions (2D, 1998, 3D) with the standing up after the set-down costed (``motion.stand_up``),
-beside the pipelines as they are (Eq. 9 of Zaman et al. 2021 / Eq. 1 of Ayoub 1998: nothing after t = T is costed).
+beside the papers' objectives alone (Eq. 9 of Zaman et al. 2021 / Eq. 1 of Ayoub 1998: nothing after t = T is costed;
+the table-end pipelines' end discomfort, ``objective.w_end_discomfort``, is set to 0 here, :data:`EQ9_ALONE`: the
+standing up is an alternative to it).
 
-Variants of ``pipelines/subject8_2d.toml`` and ``pipelines/ayoub1998_sagittal5_16kg.toml``: the pipeline; with
+Variants of ``pipelines/subject8_2d.toml`` and ``pipelines/ayoub1998_sagittal5_16kg.toml``: Eq. 9 (Eq. 1) alone; with
 ``stand_up = true`` and a free standing-up time (within 0.5-3 s); for ``subject8_2d`` also with the time fixed at 1 s
-and at 2 s; ``pipelines/subject8_3d.toml`` with a free standing-up time (its Eq. 9 row is the README's results table),
+and at 2 s; ``pipelines/subject8_3d.toml`` with a free standing-up time (Eq. 9 alone),
 from the pipeline's 2D initial guess and from the six-start one (see below). Columns: the weight and lift time, the
 standing-up time, the effort integrals of the lift and of the standing up (``∫ Σ(τ/(τᵁ−τᴸ))² dt`` [s], the objective's
 integrand), and the joints at a range bound at t = T with liftpin's test of each (``liftpin.static_ends``: forced by the
@@ -32,14 +34,17 @@ from sensitivity import EXPERIMENT_N
 REPO = Path(__file__).resolve().parents[1]
 START_WEIGHTS_N, START_TIMES_S = (50.0, 150.0), (1.0, 1.5, 2.0)  # the six starts: W0 [N] × T0 [s]
 SIX_STARTS = {"initial_weights_N": list(START_WEIGHTS_N), "initial_lift_times_s": list(START_TIMES_S)}
+# The papers' objectives alone: the table-end pipelines add the end discomfort (objective.w_end_discomfort), which
+# this study and end_off_limits.py leave out, being alternatives to it for the end posture.
+EQ9_ALONE = {"w_end_discomfort": 0.0}
 # (label, [motion] options, [solver] options) per pipeline
 VARIANTS: dict[str, list[tuple[str, dict, dict]]] = {
-    "subject8_2d": [("the pipeline (Eq. 9)", {}, {}), ("+ standing up, free time", {"stand_up": True}, {}),
+    "subject8_2d": [("Eq. 9 alone", {}, {}), ("+ standing up, free time", {"stand_up": True}, {}),
                     ("+ standing up in 1 s", {"stand_up": True, "stand_up_time_s": 1.0}, {}),
                     ("+ standing up in 2 s", {"stand_up": True, "stand_up_time_s": 2.0}, {})],
     "ayoub1998_sagittal5_16kg": [("the pipeline (Eq. 1)", {}, {}),
                                  ("+ standing up, free time", {"stand_up": True}, {})],
-    # 3D: the standing up only (the pipeline's own row is the README's results table; one 3D solve is minutes),
+    # 3D: the standing up only (its Eq. 9-alone row is in the end_discomfort study; one 3D solve is minutes),
     # from the pipeline's one 2D start and from the six 2D starts (3D has no multi-start of its own: its initial
     # guess is the 2D prediction of the same task, which uses the starts)
     "subject8_3d": [("+ standing up, free time", {"stand_up": True}, {}),
@@ -99,7 +104,7 @@ def run() -> str:
     for name, variants in VARIANTS.items():
         for label, motion, solver in variants:
             t0 = time.perf_counter()
-            sol, trusted, error = attempt(variant(name, motion, solver))
+            sol, trusted, error = attempt(variant(name, motion, solver, EQ9_ALONE))
             if sol is None:
                 rows.append(f"| `{name}` | {label} | - | - | - | - | - | - | NO: {error} | "
                             f"{time.perf_counter() - t0:.0f} s |")
@@ -125,8 +130,8 @@ def starts() -> str:
     range bound at t = T."""
     rows = ["| variant | start: W₀ [N], T₀ [s] | W [N] | T [s] | J (one normalisation) | clean | kept: at a range "
             "bound at t = T |", "|---|---|---|---|---|---|---|"]
-    for label, motion in (("the pipeline (Eq. 9)", {}), ("+ standing up, free time", {"stand_up": True})):
-        task = variant("subject8_2d", motion, SIX_STARTS)
+    for label, motion in (("Eq. 9 alone", {}), ("+ standing up, free time", {"stand_up": True})):
+        task = variant("subject8_2d", motion, SIX_STARTS, EQ9_ALONE)
         t0 = time.perf_counter()
         sol = predict(task)
         elapsed = time.perf_counter() - t0

@@ -29,9 +29,9 @@ def small_3d_lift(name: str) -> dict:
 
 
 def small_2d_lift(name: str, **sections: dict) -> dict:
-    """The 2D reference lift (Subject #8's maximum-weight task of pipelines/subject8_2d.toml) on a coarse grid: 8
-    control points on 16 nodes, checked between the nodes as the reference is. ``sections`` replace whole
-    sections (e.g. ``end=..., table=...``)."""
+    """The 2D reference lift (Subject #8's maximum-weight task of pipelines/subject8_2d.toml) with Eq. 9 alone (no
+    end discomfort) on a coarse grid: 8 control points on 16 nodes, checked between the nodes as the reference is.
+    ``sections`` replace whole sections (e.g. ``end=..., table=...``)."""
     task = {
         "study": {"name": name, "model": "sagittal10"},
         "objective": {"kind": "max_weight", "w_effort": 0.15, "w_weight": 0.85},
