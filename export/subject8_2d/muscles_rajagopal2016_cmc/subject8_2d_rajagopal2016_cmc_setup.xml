@@ -6,7 +6,7 @@
 <force_set_files>subject8_2d_rajagopal2016_actuators.xml</force_set_files>
 <results_directory>cmc</results_directory>
 <initial_time>0</initial_time>
-<final_time>1.591012773</final_time>
+<final_time>1.442962253</final_time>
 <solve_for_equilibrium_for_auxiliary_states>true</solve_for_equilibrium_for_auxiliary_states>
 <maximum_number_of_integrator_steps>30000</maximum_number_of_integrator_steps>
 <maximum_integrator_step_size>1</maximum_integrator_step_size>
@@ -17,7 +17,7 @@
 <constraints_file>subject8_2d_rajagopal2016_cmc_constraints.xml</constraints_file>
 <lowpass_cutoff_frequency>-1</lowpass_cutoff_frequency>
 <cmc_time_window>0.01</cmc_time_window>
-<use_fast_optimization_target>false</use_fast_optimization_target>
+<use_fast_optimization_target>true</use_fast_optimization_target>
 <optimizer_algorithm>ipopt</optimizer_algorithm>
 <use_verbose_printing>false</use_verbose_printing>
 </CMCTool>

@@ -3,7 +3,7 @@
 <InverseDynamicsTool name="subject8_2d_id">
 <results_directory>id_results</results_directory>
 <model_file>subject8_2d.osim</model_file>
-<time_range>0 1.591012773</time_range>
+<time_range>0 1.442962253</time_range>
 <forces_to_exclude>Muscles Actuators</forces_to_exclude>
 <external_loads_file>subject8_2d_external_loads.xml</external_loads_file>
 <coordinates_file>subject8_2d_coordinates.mot</coordinates_file>

@@ -3,7 +3,7 @@
 <InverseDynamicsTool name="subject8_3d_pose2sim_id">
 <results_directory>id_pose2sim</results_directory>
 <model_file>subject8_3d_pose2sim_scaled.osim</model_file>
-<time_range>0 2.161474566</time_range>
+<time_range>0 2.138937099</time_range>
 <forces_to_exclude>Muscles Actuators</forces_to_exclude>
 <external_loads_file>subject8_3d_pose2sim_external_loads.xml</external_loads_file>
 <coordinates_file>subject8_3d_pose2sim_coordinates.mot</coordinates_file>

@@ -5,11 +5,11 @@
 <force_set_files>subject8_3d_pose2sim_actuators.xml</force_set_files><replace_force_set>false</replace_force_set>
 <results_directory>so_pose2sim</results_directory>
 <initial_time>0</initial_time>
-<final_time>2.161474566</final_time>
+<final_time>2.138937099</final_time>
 <solve_for_equilibrium_for_auxiliary_states>true</solve_for_equilibrium_for_auxiliary_states>
 <AnalysisSet name="Analyses"><objects>
 <StaticOptimization name="StaticOptimization">
-<on>true</on><start_time>0</start_time><end_time>2.161474566</end_time><step_interval>1</step_interval>
+<on>true</on><start_time>0</start_time><end_time>2.138937099</end_time><step_interval>1</step_interval>
 <in_degrees>true</in_degrees><use_model_force_set>true</use_model_force_set>
 <activation_exponent>2</activation_exponent><use_muscle_physiology>true</use_muscle_physiology>
 <optimizer_convergence_criterion>0.0001</optimizer_convergence_criterion>
