@@ -42,18 +42,18 @@ SPATIAL_WEIGHTS = 3  # the 3D rows: Eq. 9 alone and the first three weights (a 3
 
 
 def run(name: str, weights: Sequence[float], six_starts: Sequence[float] = ()) -> list[str]:
-    """The rows of pipeline ``name``: Eq. 9 alone (weight 0), one solve per weight (the pipeline's own weight is
-    labelled), then one solve from the six
-    starts of the stand_up study (:data:`stand_up.SIX_STARTS`) per weight of ``six_starts``, with the spread of the
-    six starts' weights."""
+    """The rows of pipeline ``name``: Eq. 9 alone (weight 0), one solve per weight (the pipeline's own weight
+    labelled), then one solve from the six starts of the stand_up study (:data:`stand_up.SIX_STARTS`) per weight of
+    ``six_starts``, with the spread of the six starts' weights."""
     rows: list[str] = []
     reference_W = None
     piped = load_task(REPO / "pipelines" / f"{name}.toml").objective.w_end_discomfort
     for w, solver in [(0.0, {}), *((w, {}) for w in weights), *((w, SIX_STARTS) for w in six_starts)]:
-        label = "Eq. 9 alone (w = 0)" if w == 0 else f"+ end discomfort, w = {w:g}"
-        label += " (the pipeline)" if w == piped and not solver else ""
         if solver:
             label = ("Eq. 9" if w == 0 else f"w = {w:g}") + ", six starts (kept; all six: W range)"
+        else:
+            label = ("Eq. 9 alone (w = 0)" if w == 0 else f"+ end discomfort, w = {w:g}") + (
+                " (the pipeline)" if w == piped else "")
         t0 = time.perf_counter()
         sol, trusted, error = attempt(variant(name, {}, solver, {"w_end_discomfort": float(w)}))
         if sol is None:

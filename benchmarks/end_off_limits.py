@@ -46,7 +46,7 @@ GROUPS = {"subject8_2d": (("spine_flexion",), ("knee_flexion",)),
 
 def lead_cells(sol, reference_W: float | None) -> str:  # noqa: N803
     """The row cells "W | vs Eq. 9 alone | vs experiment | T | ∫effort" of a solution (``reference_W``: the
-    pipeline's weight [N]; None for the pipeline's own row)."""
+    weight of Eq. 9 alone [N]; None for that row itself)."""
     change = "-" if reference_W is None else f"{100.0 * (sol.weight_N / reference_W - 1.0):+.1f} %"
     return (f"{sol.weight_N:.2f} | {change} | {100.0 * (sol.weight_N / EXPERIMENT_N - 1.0):+.1f} % | "
             f"{sol.lift_time_s:.3f} | {lift_effort(sol):.4f}")
