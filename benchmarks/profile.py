@@ -44,8 +44,8 @@ def profile(path: Path) -> dict:
     task = load_task(path)
     task = dataclasses.replace(task, solver=dataclasses.replace(task.solver, progress=False))
     subject = load_subject(task.study.subject)
-    if task.solver.compile:  # warm the compile cache: the timed run below finds the library on disk
-        LiftProblem(task, subject, load_model(task.study.model, subject)).build()
+    # warm the tape cache (liftpin.kernels): the timed run below finds the node derivatives' tapes on disk
+    LiftProblem(task, subject, load_model(task.study.model, subject)).build()
     t0 = time.perf_counter()
     sol = predict(task, subject, progress=False)
     total = time.perf_counter() - t0

@@ -58,7 +58,7 @@ def test_predict_writes_results_and_figures(tmp_path, capsys) -> None:
 
     src = Path(__file__).resolve().parents[1] / "pipelines" / "ayoub1998_sagittal5_16kg.toml"
     pipeline = tmp_path / "ayoub1998_sagittal5_16kg.toml"
-    pipeline.write_text(src.read_text().replace("compile = true", "compile = false"))
+    pipeline.write_text(src.read_text())
     out = tmp_path / "out"
     assert main(["predict", str(pipeline), "--out", str(out), "--quiet"]) == 0
     result = json.loads((out / "result.json").read_text())
@@ -90,7 +90,7 @@ def test_predict_no_plots_writes_no_png(tmp_path) -> None:
 
     src = Path(__file__).resolve().parents[1] / "pipelines" / "ayoub1998_sagittal5_16kg.toml"
     pipeline = tmp_path / "a.toml"
-    pipeline.write_text(src.read_text().replace("compile = true", "compile = false") + "refine = false\n")
+    pipeline.write_text(src.read_text() + "refine = false\n")
     out = tmp_path / "out"
     assert main(["predict", str(pipeline), "--out", str(out), "--quiet", "--no-plots", "--no-export"]) == 0
     assert (out / "result.json").is_file() and not list(out.rglob("*.png")) and not (out / "opensim").exists()
@@ -102,7 +102,7 @@ def test_export_refuses_a_damaged_folder(tmp_path, capsys) -> None:
 
     src = Path(__file__).resolve().parents[1] / "pipelines" / "ayoub1998_sagittal5_16kg.toml"
     pipeline = tmp_path / "a.toml"
-    pipeline.write_text(src.read_text().replace("compile = true", "compile = false") + "refine = false\n")
+    pipeline.write_text(src.read_text() + "refine = false\n")
     out = tmp_path / "out"
     assert main(["predict", str(pipeline), "--out", str(out), "--quiet", "--no-plots", "--no-export"]) == 0
     good = json.loads((out / "result.json").read_text())
@@ -150,7 +150,7 @@ def test_a_failed_solve_exits_3_and_writes_only_when_allowed(tmp_path, capsys) -
 
     src = Path(__file__).resolve().parents[1] / "pipelines" / "subject8_2d.toml"
     pipeline = tmp_path / "fail.toml"
-    pipeline.write_text(src.read_text().replace("compile = true", "compile = false\nmax_iter = 1"))
+    pipeline.write_text(src.read_text().replace("[solver]\n", "[solver]\nmax_iter = 1\n"))
     out = tmp_path / "out"
     assert main(["predict", str(pipeline), "--out", str(out), "--quiet"]) == 3
     assert not out.exists()
@@ -174,7 +174,7 @@ def test_sigterm_during_predict_cleans_up_like_ctrl_c(tmp_path) -> None:
 
     src = Path(__file__).resolve().parents[1] / "pipelines" / "ayoub1998_sagittal5_16kg.toml"
     pipeline = tmp_path / "a.toml"
-    pipeline.write_text(src.read_text().replace("compile = true", "compile = false") + "refine = false\n")
+    pipeline.write_text(src.read_text() + "refine = false\n")
     out = tmp_path / "out"
     env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(Path(__file__).resolve().parents[1] / "src"),
                                                          os.environ.get("PYTHONPATH", "")])}

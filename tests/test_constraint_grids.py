@@ -34,7 +34,8 @@ def test_objective_nodes_hold_every_row_and_extra_nodes_their_blocks(problem) ->
     assert all(at[float(v)].all() for v in problem.objective_s)
     built, names = problem.build()
     n_global = sum(not n.startswith(("node", "s=")) for n in names)
-    assert built.ng == len(names) and built.ng - n_global == mask.sum() < mask.size  # only the kept node rows
+    bounded = np.isfinite(problem.node_lbg) | np.isfinite(problem.node_ubg)  # a free row can bind nothing
+    assert built.ng == len(names) and built.ng - n_global == (mask & bounded).sum() < mask.size  # the held rows
     assert sum(n.startswith("s=0.30000:") for n in names) == at[0.3].sum()
     assert all(n.split(":", 1)[1].split("[")[0] == "box_clears_table" for n in names if n.startswith("s=0.70000:"))
     problem.set_constraint_times({})

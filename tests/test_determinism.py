@@ -54,7 +54,7 @@ def test_thread_count_and_an_early_build_change_nothing(tmp_path) -> None:
     # one start of the refined 1998 lift (its three starts took 47 s for the three processes): without liftpin's
     # thread hold, one and two threads give decision vectors 8e-9 apart on it (measured), beyond the 1e-9 below
     src = (REPO / "pipelines" / "ayoub1998_sagittal5_16kg.toml").read_text().replace(
-        "compile = true", "compile = false").replace("[solver]", "[solver]\ninitial_lift_times_s = [1.5]")
+        "[solver]", "[solver]\ninitial_lift_times_s = [1.5]")
     assert "initial_lift_times_s = [1.5]" in src
     pipeline = tmp_path / "case.toml"
     pipeline.write_text(src)

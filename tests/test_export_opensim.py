@@ -43,7 +43,7 @@ def test_mot_writer_refuses_bad_tables(tmp_path: Path) -> None:
 def exported(request, tmp_path_factory):
     task = load_task(REPO / "pipelines" / f"{request.param}.toml")
     # the export is what is tested: node-only constraints (no between-node refinement) keep the solve short
-    task = dataclasses.replace(task, solver=dataclasses.replace(task.solver, compile=False, progress=False,
+    task = dataclasses.replace(task, solver=dataclasses.replace(task.solver, progress=False,
                                                                 refine=False))
     sol = predict(task)
     assert sol.success

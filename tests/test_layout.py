@@ -15,6 +15,7 @@ STAGES = {  # module (or package) -> stage number
     "provenance": 0,  # which code and libraries computed a result
     "anthropometry": 1, "skeletons": 1, "urdf": 1, "model": 1, "strength": 1, "reports": 1,
     "dynamics": 2,
+    "kernels": 2,  # native numerical kernels: instruction tapes, sparse assembly, the KKT solver
     "problem": 3,
     "progress": 3,  # the IPOPT iteration callback
     "solution": 4, "solve": 5, "folder": 5, "static_ends": 5,

@@ -99,7 +99,7 @@ def pred2d(tmp_path_factory):
     from liftpin.task import load_task
 
     task = load_task(REPO / "pipelines" / "subject8_2d.toml")
-    task = dataclasses.replace(task, solver=dataclasses.replace(task.solver, compile=False, progress=False,
+    task = dataclasses.replace(task, solver=dataclasses.replace(task.solver, progress=False,
                                                                 refine=False))
     sol = predict(task)
     folder = tmp_path_factory.mktemp("pred2d")

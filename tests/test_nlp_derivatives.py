@@ -1,6 +1,6 @@
-"""The hand-assembled NLP derivatives (per-node Jacobians and Hessians mapped over the grid and assembled through
-the sparse node maps, :mod:`liftpin.problem.nlp`) equal CasADi's own derivatives of the whole problem; the
-compiled node functions equal the interpreted ones; and every constraint block's node Jacobian agrees with
+"""The assembled NLP derivatives (per-node Jacobians and Hessians evaluated by tapes and assembled through the
+sparse node maps, :mod:`liftpin.problem.assembly`) equal CasADi's own derivatives of the whole problem; the NLP over
+the free variables of the problem's ties is the same NLP; and every constraint block's node Jacobian agrees with
 central finite differences."""
 
 from __future__ import annotations
@@ -70,7 +70,7 @@ def test_assembled_derivatives_equal_casadi_own(model: str, motion: dict, object
     assert prob.row_mask()[:, np.searchsorted(prob.node_s, 0.23)].sum() < len(prob.node_names)
     if prob.stand_up is not None:  # and constraint-only nodes of the standing-up phase
         prob.stand_up.set_constraint_times({0.37: {"strength_upper"}, 0.9: {"cop_in_foot", "toe_strength"}})
-    built, names = prob.build()
+    built, names = prob.build(tied=False)
     if prob.stand_up is not None:
         assert sum(n.startswith("stand_up_s=0.37000:strength_upper[") for n in names) == len(
             prob.block_rows("strength_upper"))
@@ -118,23 +118,42 @@ def test_every_block_jacobian_matches_central_differences(rng) -> None:
             row += n
 
 
-def test_compiled_node_functions_equal_interpreted(rng) -> None:
-    """solver.compile = true (C code, gcc -O1) gives the same gradient, Jacobian and Hessian, also with
-    constraint-only nodes (compiled: the node function cut to the held rows; interpreted: each block's own)."""
-    plain, compiled = _problem("sagittal5"), _problem("sagittal5", compile=True)
-    blocks = sorted({b.name for b in plain.blocks})
-    for prob in (plain, compiled):
-        prob.set_constraint_times({0.23: {blocks[0]}, 0.61: set(blocks[1:3]), 0.8: {blocks[-1]}})
-    b_plain, names_plain = plain.build()
-    b_comp, names_comp = compiled.build()
-    assert names_plain == names_comp
-    x = _point(plain, rng)
-    p = np.array([0.7, 1.3, 0.0])
-    lam = rng.normal(size=b_plain.ng)
-    for key, args in (("grad_f", (x, p)), ("jac_g", (x, p)), ("hess_lag", (x, p, 1.0, lam))):
-        outs_plain, outs_comp = b_plain.functions[key](*args), b_comp.functions[key](*args)
-        if not isinstance(outs_plain, tuple | list):
-            outs_plain, outs_comp = [outs_plain], [outs_comp]
-        for a, b in zip(outs_plain, outs_comp, strict=True):
-            a, b = np.array(ca.densify(a)), np.array(ca.densify(b))
-            np.testing.assert_allclose(b, a, rtol=1e-12, atol=1e-12 * max(1.0, np.abs(a).max()))
+@pytest.mark.parametrize("motion", [{}, {"stand_up": True}])
+def test_the_tied_nlp_is_the_same_nlp(motion: dict, rng) -> None:
+    """Over the free variables of :meth:`LiftProblem.tie` (x = T xi: the static start and end, and the
+    standing-up phase's start and end, as identities), f and g equal the untied NLP's at x = T xi, its gradient
+    and Jacobian are T^T times the untied ones, its Hessian T^T H T, and the tied rows (static_start, ...) are left
+    out: they are identities there."""
+    prob = _problem("sagittal10", motion)
+    blocks = sorted({b.name for b in prob.blocks})
+    prob.set_constraint_times({0.41: {blocks[0]}})
+    untied, names_u = prob.build(tied=False)
+    tied, names_t = prob.build()
+    tie = tied.tie
+    assert tie.n_free < untied.nx
+    dropped = [n for n in names_u if n not in set(names_t)]
+    assert dropped and {n.split("[")[0] for n in dropped} == set(prob.tied_blocks())
+    keep = np.array([names_u.index(n) for n in names_t])
+    t = np.zeros((untied.nx, tie.n_free))
+    t[np.arange(untied.nx), tie.position] = 1.0
+    lbx, ubx = prob.bounds()
+    lo, hi = np.where(np.isfinite(lbx), lbx, -1.0), np.where(np.isfinite(ubx), ubx, 1.0)
+    xi = tie.reduce(lo + (hi - lo) * rng.uniform(0.3, 0.7, len(lo)))
+    x = tie.expand(xi)
+    p = rng.uniform(0.1, 2.0, N_PARAMS)
+    lam = rng.normal(size=tied.ng)
+    lam_u = np.zeros(untied.ng)
+    lam_u[keep] = lam
+    f_u, grad_u = (np.array(ca.densify(v)) for v in untied.functions["grad_f"](x, p))
+    f_t, grad_t = (np.array(ca.densify(v)) for v in tied.functions["grad_f"](xi, p))
+    g_u, jac_u = (np.array(ca.densify(v)) for v in untied.functions["jac_g"](x, p))
+    g_t, jac_t = (np.array(ca.densify(v)) for v in tied.functions["jac_g"](xi, p))
+    h_u = np.array(ca.densify(untied.functions["hess_lag"](x, p, 0.8, lam_u)))
+    h_t = np.array(ca.densify(tied.functions["hess_lag"](xi, p, 0.8, lam)))
+    full = lambda m: m + np.triu(m, 1).T  # noqa: E731
+    np.testing.assert_allclose(f_t, f_u, rtol=1e-12)
+    np.testing.assert_allclose(grad_t.ravel(), t.T @ grad_u.ravel(), atol=1e-10 * np.abs(grad_u).max())
+    np.testing.assert_allclose(g_t.ravel(), g_u.ravel()[keep], atol=1e-12)
+    np.testing.assert_allclose(jac_t, jac_u[keep] @ t, atol=1e-10 * np.abs(jac_u).max())
+    np.testing.assert_allclose(full(h_t), t.T @ full(h_u) @ t, atol=1e-9 * np.abs(h_u).max())
+    assert tied.f(x, p) == pytest.approx(float(f_u.ravel()[0]), rel=1e-12)

@@ -84,8 +84,7 @@ def test_cli_prints_one_line_without_traceback(tmp_path, capsys) -> None:
     from liftpin.cli import main
 
     text = AYOUB.read_text(encoding="utf-8")
-    text = re.sub(r"box_weight_N = [0-9.]+", f"box_weight_N = {W_25KG_N}", text).replace("compile = true",
-                                                                                       "compile = false")
+    text = re.sub(r"box_weight_N = [0-9.]+", f"box_weight_N = {W_25KG_N}", text)
     pipeline = tmp_path / "ayoub_25kg.toml"
     pipeline.write_text(text, encoding="utf-8")
     code = main(["predict", str(pipeline), "--out", str(tmp_path / "out"), "--quiet"])

@@ -41,7 +41,7 @@ def min_effort_10():
 @pytest.fixture(scope="module")
 def ayoub_5():
     task = load_task(REPO / "pipelines" / "ayoub1998_sagittal5_16kg.toml")
-    task = dataclasses.replace(task, solver=dataclasses.replace(task.solver, compile=False, progress=False))
+    task = dataclasses.replace(task, solver=dataclasses.replace(task.solver, progress=False))
     return task, predict(task)
 
 

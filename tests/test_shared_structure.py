@@ -65,22 +65,22 @@ def test_parametric_node_values_equal_baked_in_ones(pipeline: str, rng) -> None:
         np.testing.assert_allclose(ra[key], rb[key], rtol=1e-9, atol=1e-9 * max(1.0, np.nanmax(np.abs(rb[key]))))
 
 
-def test_one_library_builds_each_persons_problem(tmp_path, monkeypatch, rng) -> None:
-    """The library compiled for one person serves the others, and the NLP it builds for a person (function values
-    and exact derivatives) equals the NLP built with that person's numbers baked in."""
+def test_one_set_of_tapes_builds_each_persons_problem(tmp_path, monkeypatch, rng) -> None:
+    """The tapes of one person's node derivatives serve the others (the cache holds one set, written by the first
+    build), and the NLP they build for a person (function values and exact derivatives) equals the NLP built with
+    that person's numbers baked in."""
     monkeypatch.setenv("LIFTPIN_CACHE", str(tmp_path / "cache"))
     task = _task_1998()
     people = _people()
-    built = [LiftProblem(task, person).build()[0] for person in people]
-    assert built[0].cache_hit is False and all(b.cache_hit for b in built[1:])
-    assert len({b.library for b in built}) == 1
-    assert len(list((tmp_path / "cache").glob("*.so"))) == 1
+    LiftProblem(task, people[0]).build()
+    first = sorted(p.name for p in (tmp_path / "cache" / "tapes").glob("*.npz"))
+    for person in people[1:]:
+        LiftProblem(task, person).build()
+    assert first and sorted(p.name for p in (tmp_path / "cache" / "tapes").glob("*.npz")) == first
     person = people[2]
     shared = LiftProblem(task, person)
-    nlp_shared = shared.build()[0]
-    plain = dataclasses.replace(task, solver=dataclasses.replace(task.solver, compile=False))
-    nlp_baked = LiftProblem(plain, person, shared=False).build()[0]
-    assert nlp_shared.cache_hit
+    nlp_shared = shared.build(tied=False)[0]
+    nlp_baked = LiftProblem(task, person, shared=False).build(tied=False)[0]
     lbx, ubx = shared.bounds()
     lo, hi = np.where(np.isfinite(lbx), lbx, -1.0), np.where(np.isfinite(ubx), ubx, 1.0)
     for _ in range(2):
@@ -98,8 +98,8 @@ def test_one_library_builds_each_persons_problem(tmp_path, monkeypatch, rng) -> 
 
 @pytest.mark.slow  # 55 s; the default suite keeps test_one_library_builds_each_persons_problem
 def test_a_person_solved_with_anothers_library_equals_a_separate_build(tmp_path, monkeypatch) -> None:
-    """Two people solved in a row by one compiled library give, for the second, exactly what a fresh build of
-    the second alone gives: nothing of the first person stays in the shared library."""
+    """Two people solved in a row with one set of tapes give, for the second, exactly what a fresh build of the
+    second alone gives: nothing of the first person stays in the shared tapes."""
     task = _task_1998()
     first, second = _people()[0], _people()[2]
     monkeypatch.setenv("LIFTPIN_CACHE", str(tmp_path / "one"))
@@ -111,4 +111,5 @@ def test_a_person_solved_with_anothers_library_equals_a_separate_build(tmp_path,
     assert in_a_row.lift_time_s == alone.lift_time_s
     assert in_a_row.final.objective == alone.final.objective
     np.testing.assert_array_equal(in_a_row.x, alone.x)
-    assert [p.name for p in (tmp_path / "one").glob("*.so")] == [p.name for p in (tmp_path / "two").glob("*.so")]
+    assert sorted(p.name for p in (tmp_path / "one" / "tapes").glob("*.npz")) == sorted(
+        p.name for p in (tmp_path / "two" / "tapes").glob("*.npz"))

@@ -215,7 +215,10 @@ def from_table(cls: type[T], table: object, section: str, source: str | None = N
     if not isinstance(table, dict):
         raise InvalidFieldError(section, table, f"a table [{section}] of keys (not a {_toml_type(table)})", source)
     names = [f.name for f in dataclasses.fields(cls)]  # type: ignore[arg-type]
+    retired = getattr(cls, "__retired__", {})
     for key in table:
+        if key in retired:
+            raise InvalidFieldError(f"{section}.{key}", table[key], retired[key], source)
         if key not in names:
             raise UnknownNameError(f"key in [{section}]", key, names, source)
     try:

@@ -56,7 +56,7 @@ def read_prediction(folder: Path) -> tuple[LiftTask, Subject, Solution]:
         raise LiftpinError(f"{folder / 'task.json'}: expected a JSON object, got {type(task_data).__name__}")
     task_data = dict(task_data)
     source = task_data.pop("source", None)
-    task = task_from_dict(task_data, str(folder / "task.json") if source is None else source)
+    task = task_from_dict(task_data, str(folder / "task.json") if source is None else source, record=True)
     if result.get("model") != task.study.model:
         raise LiftpinError(f"{folder}: task.json names model {task.study.model!r} but result.json was computed on "
                            f"{result.get('model')!r}")

@@ -61,6 +61,8 @@ class SolverRun:
     # CasADi measured them; the rest of ``solve_s`` is IPOPT itself (mostly its linear solves)
     timings: dict[str, float] = field(default_factory=dict)
     size: dict[str, int] = field(default_factory=dict)  # variables, constraints, nodes of the problem it solved
+    node_of_row: np.ndarray | None = None  # node index of each constraint row (-1: a global row)
+    row_in_fn: np.ndarray | None = None  # row of the node function of each constraint row (-1: a global row)
 
     @property
     def converged(self) -> bool:

@@ -36,7 +36,7 @@ import numpy as np
 from liftpin import experiment
 from liftpin.exceptions import InvalidFieldError, LiftpinError
 from liftpin.problem.lift_problem import LOG_OFFSET_N, WEIGHT_SCALE_N, LiftProblem
-from liftpin.solution import Solution, SolverRun, Violation, violations
+from liftpin.solution import VIOLATION_TOL, Solution, SolverRun, Violation, violations
 from liftpin.static_ends import least_static_effort_end, range_bounds
 from liftpin.subject import Subject, load_subject
 from liftpin.task import DEFAULT_INITIAL_LIFT_TIMES_S, DEFAULT_INITIAL_WEIGHT_N, LiftTask
@@ -309,20 +309,20 @@ class RunLog:
 def _run(label: str, built, x0, p, lbx, ubx, log: RunLog, lam_g0=None, lam_x0=None) -> SolverRun:
     if built.progress is not None:
         built.progress.reset(label)
-    warm = {} if lam_g0 is None else {"lam_g0": lam_g0, "lam_x0": lam_x0}
     t0 = time.perf_counter()
     with _single_thread():
-        res = built.solver(x0=x0, p=p, lbx=lbx, ubx=ubx, lbg=built.lbg, ubg=built.ubg, **warm)
+        res = built.solve(x0, p, lbx, ubx, lam_g0, lam_x0)
     elapsed = time.perf_counter() - t0
     stats = built.solver.stats()
     timings = {k.removeprefix("t_wall_"): float(v) for k, v in stats.items() if k.startswith("t_wall_nlp")
                or k == "t_wall_callback_fun"}
     timings.update({k.removeprefix("n_call_") + "_calls": int(v) for k, v in stats.items()
                     if k.startswith("n_call_nlp") or k == "n_call_callback_fun"})
-    run = SolverRun(label, stats["return_status"], int(stats["iter_count"]), elapsed, float(res["f"]),
-                    np.array(res["x"]).ravel(), np.array(res["lam_g"]).ravel(), np.array(res["lam_x"]).ravel(),
+    run = SolverRun(label, stats["return_status"], int(stats["iter_count"]), elapsed, res["f"], res["x"],
+                    res["lam_g"], res["lam_x"],
                     built.names, timings=timings,
-                    size={"variables": built.nx, "constraints": built.ng, "nodes": built.n_nodes})
+                    size={"variables": built.nx, "constraints": built.ng, "nodes": built.n_nodes},
+                    node_of_row=built.node_of_row, row_in_fn=built.row_in_fn)
     log.line(run)
     return run
 
@@ -333,43 +333,114 @@ WARM_START = {  # IPOPT options of a re-solve from a solution and its multiplier
 }
 
 
+WORKING_BAND = 0.3  # a held node row this close to its bound (in its normalised unit: strength ratio, force /
+# body weight, m, rad) at a point a run reached joins the working set given to IPOPT
+START_BAND = 1.0  # ... at the point a run starts from (a wider band: the run is still to find its active rows)
+OUTSIDE_TOL = 1e-7  # a row outside the working set violated by more than this is added and the run repeated
+WARM_NEIGHBOUR = 0.5  # a row new to a re-solve starts from this share of the multiplier of the same row at the
+# nearest node (in time) of the run it starts from, where there is one, else from 0
+
+
+class WorkingSet:
+    """The node rows given to IPOPT, by node (phase, normalised time), so that it survives nodes being added
+    (which renumbers them): every held row that has come within its band of its bound at a point the solve
+    started from (:data:`START_BAND`) or reached (:data:`WORKING_BAND`). Rows outside it are checked at every
+    node after every run (:class:`Refiner`) and in the final solution (:func:`_solution`)."""
+
+    def __init__(self) -> None:
+        self.rows: dict[tuple[str, float], np.ndarray] = {}
+
+    def mask(self, prob: LiftProblem) -> np.ndarray:
+        """[rows x nodes] bool on the problem's current grid."""
+        ng = len(prob.node_names)
+        return np.column_stack([self.rows.get(k, np.zeros(ng, bool)) for k in prob.node_keys()])
+
+    def add(self, prob: LiftProblem, slack: np.ndarray, band: float) -> int:
+        """Add the rows whose slack [rows x nodes] is below ``band``; the number added."""
+        added = 0
+        for key, near in zip(prob.node_keys(), (slack < band).T, strict=True):
+            old = self.rows.get(key)
+            added += int(near.sum()) if old is None else int((near & ~old).sum())
+            self.rows[key] = near.copy() if old is None else (old | near)
+        return added
+
+
+def warm_multipliers(run: SolverRun, keys_before: list[tuple[str, float]], built) -> np.ndarray:
+    """Constraint multipliers for a re-solve of ``built`` from ``run`` (which solved a problem whose nodes had the
+    keys ``keys_before``): a row the run had keeps its multiplier; a new row at a new node starts from
+    :data:`WARM_NEIGHBOUR` times the multiplier of the same row at the nearest node of the run in that phase (a
+    node added at the peak of a row that binds nearby most likely binds too), else from 0."""
+    old = dict(zip(run.names, run.lam_g, strict=True))
+    nearest: dict[tuple[str, int], list[tuple[float, float]]] = {}
+    for lam, k, r in zip(run.lam_g, run.node_of_row, run.row_in_fn, strict=True):
+        if k >= 0:
+            phase, s = keys_before[k]
+            nearest.setdefault((phase, int(r)), []).append((s, float(lam)))
+    keys = built.node_keys
+    out = np.zeros(len(built.names))
+    for i, name in enumerate(built.names):
+        if name in old:
+            out[i] = old[name]
+        elif built.node_of_row[i] >= 0:
+            phase, s = keys[built.node_of_row[i]]
+            near = nearest.get((phase, int(built.row_in_fn[i])))
+            if near:
+                out[i] = WARM_NEIGHBOUR * min(near, key=lambda c: abs(c[0] - s))[1]
+    return out
+
+
 class Refiner:
-    """Between-node constraint check (see :class:`liftpin.task.Solver`): after a run, adds the times where a node
-    constraint is exceeded on the check grid as constraint-only nodes, rebuilds and re-solves from the run's
-    solution and multipliers (IPOPT warm start, so the re-solve corrects the optimum it starts from instead of
-    wandering to another one), until the check grid is clean or ``max_refinements`` is reached."""
+    """Between-node constraint check and working set (see :class:`liftpin.task.Solver`): after a run, adds the
+    times where a node constraint is exceeded on the check grid as constraint-only nodes (with the brackets of
+    :func:`liftpin.problem.refinement.bracket_times` where a peak drifts beside a node of its block), and to the
+    working set every held row near or beyond its bound; rebuilds and re-solves from the run's solution and
+    multipliers (IPOPT warm start, so that the re-solve corrects the optimum it starts from instead of wandering
+    to another one), until the check grid is clean and no row outside the working set is violated, or
+    ``max_refinements`` rounds are spent."""
 
     def __init__(self, prob: LiftProblem, lbx: np.ndarray, ubx: np.ndarray, log: RunLog) -> None:
         self.prob, self.lbx, self.ubx, self.log = prob, lbx, ubx, log
         self.build_s = 0.0  # time spent rebuilding [s]
         self.rounds = 0
+        self.working = WorkingSet()
+
+    def start(self, x0: np.ndarray) -> object:
+        """The NLP of a run from ``x0``: the working set grown by the rows near their bound there."""
+        t0 = time.perf_counter()
+        self.working.add(self.prob, self.prob.node_slack(x0), START_BAND)
+        built, _ = self.prob.build(None, self.working.mask(self.prob))
+        self.build_s += time.perf_counter() - t0
+        return built
 
     def __call__(self, label: str, built, run: SolverRun, p) -> tuple[list[SolverRun], object]:
-        sv = self.prob.task.solver
+        prob, sv = self.prob, self.prob.task.solver
         runs: list[SolverRun] = []
-        if not sv.refine:
-            return runs, built
-        for _ in range(sv.max_refinements):
-            new = self.prob.pending_refinements(run.x)  # the lift's and the standing-up phase's
-            if not len(new):
+        for _ in range(sv.max_refinements if sv.refine else 1):
+            keys_before = prob.node_keys()
+            new = prob.pending_refinements(run.x, bracket=True) if sv.refine else None
+            if new is not None and len(new):
+                prob.add_refinements(new)
+            slack = prob.node_slack(run.x)
+            outside = (slack < -OUTSIDE_TOL) & ~self.working.mask(prob)
+            if (new is None or not len(new)) and not outside.any():
                 break
             t0 = time.perf_counter()
-            self.prob.add_refinements(new)
-            built, _ = self.prob.build(WARM_START)
+            self.working.add(prob, slack, WORKING_BAND)
+            built, _ = prob.build(WARM_START, self.working.mask(prob))
             self.build_s += time.perf_counter() - t0
             self.rounds += 1
-            old = dict(zip(run.names, run.lam_g, strict=True))
-            lam_g0 = np.array([old.get(name, 0.0) for name in built.names])  # new rows start at 0
+            what = ", ".join(([f"+{len(new)} nodes"] if new is not None and len(new) else [])
+                             + ([f"+{int(outside.sum())} rows"] if outside.any() else []))
             previous = run
-            run = _run(f"{label} +{len(new)} nodes", built, run.x, p, self.lbx, self.ubx, self.log, lam_g0,
-                       run.lam_x)
+            run = _run(f"{label} {what}", built, run.x, p, self.lbx, self.ubx, self.log,
+                       warm_multipliers(run, keys_before, built), run.lam_x)
             runs.append(run)
             if not run.converged:  # the warm start failed: the same problem from the same point, cold
                 run.superseded = True
                 t0 = time.perf_counter()
-                built, _ = self.prob.build()
+                built, _ = prob.build(None, self.working.mask(prob))
                 self.build_s += time.perf_counter() - t0
-                run = _run(f"{label} +{len(new)} nodes, cold", built, previous.x, p, self.lbx, self.ubx, self.log)
+                run = _run(f"{label} {what}, cold", built, previous.x, p, self.lbx, self.ubx, self.log)
                 runs.append(run)
                 if not run.converged:  # refining further from a failed point would only compound it
                     break
@@ -402,7 +473,7 @@ def solve_sequence(built, x0: np.ndarray | list[tuple[float, np.ndarray]], lbx: 
         return runs, {}, built, None
     runs, run_a, run_b, built = _runs_a_and_b("", built, x0, lbx, ubx, prob, log, refine)
     w_a, w_b = prob.layout.weight_N(run_a.x), prob.layout.weight_N(run_b.x)
-    e_a, e_b = (float(built.functions["f"](r.x, EFFORT_ALONE_P)) for r in (run_a, run_b))
+    e_a, e_b = (built.f(r.x, EFFORT_ALONE_P) for r in (run_a, run_b))
     norm = {"effort_A": e_a, "effort_B": e_b, "weight_A_N": w_a, "weight_B_N": w_b}
     if not (run_a.converged and run_b.converged) or e_b <= e_a or w_b <= w_a:
         return runs, norm, built, (
@@ -527,7 +598,7 @@ def _best_start_max_weight(built, starts: list[tuple[float, float, np.ndarray]],
         tag = f"W0 = {w0:g} N, T0 = {t0:g} s"
         prob.set_grid(grid0)
         runs, run_a, run_b, built_k = _runs_a_and_b(f" from {tag}", built0, x0, lbx, ubx, prob, log, refine)
-        f = built_k.functions["f"]
+        f = built_k.f
         firsts.append({"tag": tag, "w0": w0, "t0": t0, "a": run_a, "b": run_b, "runs": runs, "built": built_k,
                        "grid": prob.grid, "effort_A": float(f(run_a.x, EFFORT_ALONE_P)),
                        "effort_B": float(f(run_b.x, EFFORT_ALONE_P)), "weight_A_N": lay.weight_N(run_a.x),
@@ -592,6 +663,8 @@ def _best_start_max_weight(built, starts: list[tuple[float, float, np.ndarray]],
 def _run_refined(label: str, built, x0: np.ndarray, p: list[float], lbx: np.ndarray, ubx: np.ndarray,
                  log: RunLog, refine: Refiner | None) -> tuple[list[SolverRun], object]:
     """One IPOPT run from ``x0`` and its refinement re-runs; the runs and the last built problem."""
+    if refine is not None:
+        built = refine.start(x0)
     run = _run(label, built, x0, p, lbx, ubx, log)
     runs = [run]
     if refine is not None and run.converged:  # refining a failed run would only repeat the failure
@@ -649,11 +722,10 @@ def _predict(task: LiftTask, subject: Subject | None, progress: bool | None,
         task = dataclasses.replace(task, solver=dataclasses.replace(task.solver, progress=progress))
     log = RunLog(progress, None if task.solver.refine else planned_runs(task))
     t_build = time.perf_counter()
-    log.note(f"building the {task.study.model} problem (symbolic dynamics and derivatives"
-             f"{', compiled' if task.solver.compile else ''})")
+    log.note(f"building the {task.study.model} problem (symbolic dynamics and derivatives)")
     experiment.load(task)  # measured data are read once, before the problem is built
     prob = LiftProblem(task, subject)
-    built, _ = prob.build()
+    built = None
     build_s = time.perf_counter() - t_build
     lbx, ubx = prob.bounds()
     mo = task.motion
@@ -741,8 +813,20 @@ def _solution(prob: LiftProblem, built, runs: list[SolverRun], norm: dict, failu
     task = prob.task
     names = built.names
     final = runs[-1]
-    g = np.array(built.functions["g"](final.x, EFFORT_ALONE_P)).ravel()
+    g = built.g(final.x, EFFORT_ALONE_P)
     viol = violations(g, built.lbg, built.ubg, names)
+    # every held node row, the ones outside the working set too
+    slack = prob.node_slack(final.x)
+    seen = {v.name for v in viol}
+    _, _, _, _, lbg_all, ubg_all, labels = prob.all_nodes()
+    for r, k in zip(*np.nonzero(slack < -VIOLATION_TOL), strict=True):
+        name = f"{labels[k]}:{prob.node_names[r]}"
+        if name not in seen:
+            value = float(ubg_all[r, k] - slack[r, k]) if np.isfinite(ubg_all[r, k]) and (
+                not np.isfinite(lbg_all[r, k]) or ubg_all[r, k] - slack[r, k] > lbg_all[r, k]) else float(
+                lbg_all[r, k] + slack[r, k])
+            viol.append(Violation(name, value, float(lbg_all[r, k]), float(ubg_all[r, k])))
+    viol = sorted(viol, key=lambda v: -v.amount)
     check = prob.check(final.x)
     between = [Violation(*v) for v in check.pop("beyond_tolerance")]
     if task.solver.refine:  # held to the check tolerances; otherwise only reported
@@ -800,7 +884,7 @@ def solution_from_vector(task: LiftTask, subject: Subject, x: np.ndarray) -> Sol
     stand_up = None
     if prob.stand_up is not None:  # its nodes, and its own check grid
         up = prob.stand_up
-        g_up = np.array(prob.node_function.map(len(up.s))(up.node_inputs(x, up.s))[0])
+        g_up = prob.node_rows(up.node_inputs(x, up.s))[0]
         lb_up, ub_up = up.bounds()
         labels_up = [f"{lab}:{nm}" for lab in up.labels for nm in prob.node_names]
         viol += violations(g_up.ravel(order="F"), lb_up.ravel(order="F"), ub_up.ravel(order="F"), labels_up, 1e-4)

@@ -267,8 +267,8 @@ DEFAULT_INITIAL_WEIGHT_N = 50.0  # max_weight's start (or the lowest allowed wei
 
 @config_dataclass()
 class Solver:
-    """Transcription and IPOPT options. ``compile`` builds the node derivatives as C (cached on disk, a few
-    seconds the first time); ``threads`` evaluates the nodes in parallel.
+    """Transcription and IPOPT options. The node derivatives are evaluated by instruction tapes and the KKT
+    systems solved by liftpin's own linear solver (:mod:`liftpin.kernels`); nothing is compiled per task.
 
     Between-node check (both flavours; the lift and, with ``motion.stand_up``, the standing-up phase, each on its
     own grid): after each IPOPT run every node constraint is evaluated on a check grid of
@@ -311,8 +311,6 @@ class Solver:
     tol: number(1e-12, 1e-2) = 1e-6
     print_level: integer(0, 12) = 0
     progress: bool = True
-    compile: bool = False
-    threads: integer(1, 64) = 1
     check_per_interval: integer(1, 200) = 16
     refine: bool = True
     max_refinements: integer(0, 50) = 20
@@ -320,6 +318,14 @@ class Solver:
     share_structure: bool = True  # subject's numbers as parameters: one compiled library per model structure
     initial_lift_times_s: numbers(0.1, 10.0) | None = None  # starts [s]; None: the objective's default
     initial_weights_N: numbers(0.0, 5000.0) | None = None  # noqa: N815 (max_weight starts [N]; None: 50 N)
+
+    # keys of earlier versions, refused with what became of them
+    __retired__ = {
+        "compile": "no such key any more (delete the line): the node derivatives are evaluated by instruction "
+                   "tapes and nothing is compiled per task",
+        "threads": "no such key any more (delete the line): the node derivatives are evaluated by instruction "
+                   "tapes, several nodes at once",
+    }
 
     def __post_init__(self) -> None:
         if self.n_nodes < self.n_control_points:
@@ -562,14 +568,20 @@ def _resolve_data_file(key: str, value: object, source: str | None) -> object:
     return str(path.resolve())
 
 
-def task_from_dict(data: object, source: str | None = None) -> LiftTask:
+def task_from_dict(data: object, source: str | None = None, record: bool = False) -> LiftTask:
     """Build a :class:`LiftTask` from the tables of a pipeline file.
 
     Relative file names (``study.subject``, ``experiment.coordinates``, ``experiment.grf``) are resolved against
     the folder of ``source`` (the current folder without it) and stored absolute; the files must exist.
+    ``record``: the tables are a prediction folder's ``task.json`` written by this or an earlier version, whose
+    retired keys (a section's ``__retired__``, e.g. ``solver.compile``) are left out, as they change nothing now;
+    in a pipeline file they are refused, naming what became of them.
     """
     if not isinstance(data, dict):
         raise InvalidFieldError("pipeline", data, "a table of sections ([study], [start], ...)", source)
+    if record:
+        data = {key: ({k: v for k, v in table.items() if k not in getattr(SECTIONS.get(key), "__retired__", {})}
+                      if isinstance(table, dict) else table) for key, table in data.items()}
     for key in data:
         if key not in SECTIONS:
             raise UnknownNameError("pipeline section", key, SECTIONS, source)
@@ -604,7 +616,7 @@ def task_from_json(path: str | Path) -> LiftTask:
     for key, value in data.items():  # JSON has no tuples and writes absent values as null
         if isinstance(value, dict):
             data[key] = {k: v for k, v in value.items() if v is not None}
-    return task_from_dict(data, source)
+    return task_from_dict(data, source, record=True)
 
 
 def load_task(path: str | Path) -> LiftTask:

@@ -38,16 +38,25 @@ from scipy import sparse
 
 from liftpin.exceptions import InvalidFieldError, UnknownNameError
 from liftpin.model import LoadedModel, load_model
+from liftpin.problem.assembly import BuiltNLP, GlobalTerms, NodeTerms, Tie, build_nlp, ipopt_options, node_derivatives
 from liftpin.problem.blocks import Block, disable, stack
 from liftpin.problem.constraints import NODE_CONSTRAINTS
 from liftpin.problem.discomfort import discomfort, joint_discomfort
 from liftpin.problem.flavour import Flavour
-from liftpin.problem.nlp import BuiltNLP, GlobalTerms, NodeGroup, NodeTerms, build_named
-from liftpin.problem.refinement import Refinements, grid_excess, merged_grid, node_grid, refinement_times
+from liftpin.problem.refinement import (
+    Refinements,
+    bracket_times,
+    grid_excess,
+    merge_time,
+    merged_grid,
+    node_grid,
+    refinement_times,
+)
 from liftpin.problem.sagittal import Sagittal
 from liftpin.problem.spatial import Spatial
-from liftpin.problem.splines import SplineBasis, basis, combine, node_entries
+from liftpin.problem.splines import SplineBasis, basis, combine
 from liftpin.problem.stand_up import N_CTRL as STAND_UP_CTRL
+from liftpin.problem.stand_up import N_NODES as STAND_UP_NODES
 from liftpin.problem.stand_up import StandUp
 from liftpin.subject import Subject
 from liftpin.task import LiftTask
@@ -287,27 +296,27 @@ class LiftProblem:
         ``index(i, j)``, the hand loads (``loads``; else 0), the duration ``x[time_index]`` [s] and the effort
         weight ``p[0]``; stacked node-major. The lift (:meth:`node_maps`) and the standing up share it."""
         lay, fl = self.layout, self.flavour
-        nz, n = fl.nz, fl.n
+        nz, n, nc = fl.nz, fl.n, lay.n_channels
+        base = np.arange(sp.n_nodes)[:, None] * nz  # [nodes x 1]
         rows, cols, vals = [], [], []
-        e_rows = []
-        for k in range(sp.n_nodes):
-            base = k * nz
-            r, c, v = node_entries(sp, k, n, base, index)
-            rows, cols, vals = rows + r, cols + c, vals + v
-            for ch in range(lay.n_channels):
-                for i in np.nonzero(sp.values[k])[0]:
-                    rows.append(base + 3 * n + ch)
-                    cols.append(index(int(i), n + ch))
-                    vals.append(CHANNEL_SCALE * float(sp.values[k, i]))
-            off = base + 3 * n + lay.n_channels
-            for w, col in enumerate(lay.load_index if loads else []):
-                rows.append(off + w)
-                cols.append(col)
-                vals.append(WEIGHT_SCALE_N)
-            rows.append(off + lay.n_loads)
-            cols.append(time_index)
-            vals.append(1.0)
-            e_rows.append(off + lay.n_loads + 1)
+        for mat, off, splines, scale in ((sp.values, 0, range(n), 1.0), (sp.d1, n, range(n), 1.0),
+                                         (sp.d2, 2 * n, range(n), 1.0),
+                                         (sp.values, 2 * n, range(n, n + nc), CHANNEL_SCALE)):  # channels: row 3n + ch
+            k, i = np.nonzero(mat)  # every non-zero basis entry, node by node
+            for j in splines:
+                rows.append(base[k, 0] + off + j)
+                cols.append(np.asarray(index(i, j)))
+                vals.append(scale * mat[k, i])
+        off = base[:, 0] + 3 * n + nc
+        for w, col in enumerate(lay.load_index if loads else []):
+            rows.append(off + w)
+            cols.append(np.full(sp.n_nodes, col))
+            vals.append(np.full(sp.n_nodes, WEIGHT_SCALE_N))
+        rows.append(off + lay.n_loads)
+        cols.append(np.full(sp.n_nodes, time_index))
+        vals.append(np.ones(sp.n_nodes))
+        e_rows = off + lay.n_loads + 1
+        rows, cols, vals = np.concatenate(rows), np.concatenate(cols), np.concatenate(vals)
         shape = (sp.n_nodes * nz, lay.nx)
         a = sparse.csc_matrix((vals, (rows, cols)), shape=shape)
         e = sparse.csc_matrix((np.ones(len(e_rows)), (e_rows, np.zeros(len(e_rows), int))),
@@ -344,7 +353,14 @@ class LiftProblem:
 
     def node_values(self, x: np.ndarray, s: np.ndarray) -> np.ndarray:
         """The node constraint rows [rows x len(s)] of ``x`` at normalised times ``s``."""
-        return np.array(self.node_function.map(len(s))(self.node_inputs(x, s))[0])
+        return self.node_rows(self.node_inputs(x, s))[0]
+
+    def node_rows(self, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The node function at the node inputs ``z`` [nz x m]: its rows [rows x m] and objective term [m]
+        (evaluated by its tape, :mod:`liftpin.kernels`: the same numbers as CasADi's)."""
+        value = node_derivatives(self.node_function, self.flavour.nz_variables, f"{self.name}_node").value
+        g, o = value(np.ascontiguousarray(z, dtype=float))
+        return g, o[0]
 
     def margin(self, x: np.ndarray, s: np.ndarray) -> np.ndarray:
         """Signed distance of each node constraint row outside its bounds [rows x len(s)]: positive = violated
@@ -385,12 +401,23 @@ class LiftProblem:
         return refinement_times(lambda s: self.margin(x, s), self.check_times(), self.row_check_tol,
                                 self._row_block, self.spline.s, self.node_blocks)
 
-    def pending_refinements(self, x: np.ndarray) -> Refinements:
+    def pending_refinements(self, x: np.ndarray, bracket: bool = False) -> Refinements:
         """The constraint-only nodes the between-node check of ``x`` asks for, in the lift and in the standing-up
         phase (:meth:`refinement_times`, :meth:`StandUp.refinement_times`); empty when ``x`` is clean on both
-        check grids."""
+        check grids. ``bracket``: with the nodes that bracket a peak drifting beside a node of its block
+        (:func:`liftpin.problem.refinement.bracket_times`)."""
+        lift = self.refinement_times(x)
         up = {} if self.stand_up is None else self.stand_up.refinement_times(x)
-        return Refinements(self.refinement_times(x), up)
+        if bracket:
+            sv = self.task.solver
+            for times, more in ((lift, bracket_times(lift, self.spline.s, self.node_blocks,
+                                                     1.0 / (sv.check_per_interval * (sv.n_nodes - 1)))),
+                                (up, {} if self.stand_up is None else bracket_times(
+                                    up, self.stand_up.s, self.stand_up.node_blocks,
+                                    1.0 / (sv.check_per_interval * (STAND_UP_NODES - 1))))):
+                for t, blocks in more.items():
+                    merge_time(times, t, blocks)
+        return Refinements(lift, up)
 
     def add_refinements(self, new: Refinements) -> None:
         """Hold the constraint-only nodes of ``new`` as well (:meth:`add_constraint_times` for the lift, its
@@ -491,10 +518,11 @@ class LiftProblem:
                                 [self.flavour.independent[j] for j in idx]))
         return blocks
 
-    def global_terms(self, x: ca.SX, p: ca.SX, maps=None) -> tuple[GlobalTerms, list[str]]:
-        """The rows and objective terms that are not per node; ``maps``: :meth:`node_maps`, when the caller has
-        them (the holding term needs the end node's)."""
-        blocks = self.global_blocks(x)
+    def global_terms(self, x: ca.SX, p: ca.SX, maps=None, omit: tuple[str, ...] = ()) -> tuple[GlobalTerms, list[str]]:
+        """The rows and objective terms that are not per node, without the blocks ``omit`` (identities of a
+        :meth:`tie`); ``maps``: :meth:`node_maps`, when the caller has them (the holding term needs the end
+        node's)."""
+        blocks = [b for b in self.global_blocks(x) if b.name not in omit]
         g, lbg, ubg, names = stack(blocks)
         g = self.flavour.params.bind(g)  # small graphs of x, not compiled: the subject's numbers go in directly
         disabled = self.task.constraints.disabled
@@ -667,26 +695,111 @@ class LiftProblem:
             labels += up.labels
         return a, b, e, weights, lbg, ubg, labels
 
-    def build(self, ipopt_options: dict | None = None) -> tuple[BuiltNLP, list[str]]:
-        """The IPOPT solver and the names of all constraint rows (``<node label>:<name>`` then globals)."""
+    def held_mask(self) -> np.ndarray:
+        """[rows x nodes] bool: the node rows the grid holds at every node of the NLP (the lift's, then the
+        standing-up phase's): every row at a node that holds every block, a block's rows at its constraint-only
+        nodes."""
+        held_at = self.node_blocks + ([] if self.stand_up is None else self.stand_up.node_blocks)
+        block = np.array(self._row_block)
+        return np.column_stack([np.ones(len(block), bool) if b is None else np.isin(block, sorted(b))
+                                for b in held_at])
+
+    def node_terms(self, maps=None, active: np.ndarray | None = None):
+        """The nodes of the NLP as :class:`liftpin.problem.assembly.NodeTerms`, with the working set ``active``
+        [rows x nodes] (None: every held row with a finite bound)."""
+        a, b, e, weights, lbg, ubg, _ = self.all_nodes(maps)
+        held_at = self.node_blocks + ([] if self.stand_up is None else self.stand_up.node_blocks)
+        full = np.array([h is None for h in held_at])
+        names = sorted(set(self._row_block))
+        return NodeTerms(sparse.csr_matrix(a), b, sparse.csr_matrix(e), weights, lbg, ubg, self.held_mask(), full,
+                         {n: self.block_rows(n) for n in names}, active)
+
+    def node_keys(self) -> list[tuple[str, float]]:
+        """Every node of the NLP as (phase, normalised time): the lift's (``"lift"``, s) then the standing-up
+        phase's (``"stand_up"``, σ). A node keeps its key when the grid gains nodes (its index does not)."""
+        keys = [("lift", float(v)) for v in self.spline.s]
+        if self.stand_up is not None:
+            keys += [("stand_up", float(v)) for v in self.stand_up.s]
+        return keys
+
+    def node_slack(self, x: np.ndarray) -> np.ndarray:
+        """[rows x nodes]: how far inside its node bounds (node margins included) each held row of ``x`` lies at
+        every node of the NLP (negative: violated by that much; +inf for a row not held there or without a
+        finite bound), in the rows' normalised units."""
+        z = self.node_inputs(x, self.spline.s)
+        if self.stand_up is not None:
+            z = np.hstack([z, self.stand_up.node_inputs(x, self.stand_up.s)])
+        g = self.node_rows(z)[0]
+        _, _, _, _, lbg, ubg, _ = self.all_nodes()
+        with np.errstate(invalid="ignore"):
+            slack = np.minimum(g - lbg, ubg - g)
+        slack = np.where(np.isnan(slack), -np.inf, slack)
+        return np.where(self.held_mask(), slack, np.inf)
+
+    def tie(self) -> Tie:
+        """The decision variables the problem's linear identities tie together
+        (:class:`liftpin.problem.assembly.Tie`): a static start holds the first three control points of every
+        joint equal (``static_start``), a static end the last three (``static_end``); with a standing-up phase
+        its first three points equal the set-down posture (``stand_up_start``) and its last three are equal
+        (``stand_up_static_end``). A block named in ``constraints.disabled`` ties nothing. The tied rows are then
+        identities, left out of the NLP (:meth:`global_terms`)."""
+        lay, disabled = self.layout, self.task.constraints.disabled
+        src = np.arange(lay.nx)
+        n_c = lay.n_ctrl
+
+        def tie(i: int, to: int) -> None:
+            src[i] = src[to]
+
+        for j in range(lay.n):
+            if "static_start" not in disabled:
+                tie(lay.p_index(1, j), lay.p_index(0, j))
+                tie(lay.p_index(2, j), lay.p_index(0, j))
+            if "static_end" not in disabled:
+                tie(lay.p_index(n_c - 3, j), lay.p_index(n_c - 1, j))
+                tie(lay.p_index(n_c - 2, j), lay.p_index(n_c - 1, j))
+            if self.stand_up is not None:
+                if "stand_up_start" not in disabled:
+                    for i in range(3):
+                        tie(lay.r_index(i, j), lay.p_index(n_c - 1, j))
+                if "stand_up_static_end" not in disabled:
+                    n_r = lay.n_return_ctrl
+                    tie(lay.r_index(n_r - 3, j), lay.r_index(n_r - 1, j))
+                    tie(lay.r_index(n_r - 2, j), lay.r_index(n_r - 1, j))
+        return Tie(src)
+
+    def tied_blocks(self) -> tuple[str, ...]:
+        """The global blocks that :meth:`tie` makes identities."""
+        names = ["static_start", "static_end"] + (["stand_up_start", "stand_up_static_end"] if self.stand_up
+                                                   is not None else [])
+        return tuple(n for n in names if n not in self.task.constraints.disabled)
+
+    def build(self, options: dict | None = None, active: np.ndarray | None = None,
+              tied: bool = True) -> tuple[BuiltNLP, list[str]]:
+        """The IPOPT solver of the node-assembled NLP (:mod:`liftpin.problem.assembly`) on the current grid, with
+        the working set ``active`` [rows x nodes] (None: every held row with a finite bound) and, with ``tied``,
+        over the free variables of :meth:`tie` only; and the names of its rows (``<node label>:<row>`` then the
+        global ones)."""
         lay = self.layout
         x = ca.SX.sym("x", lay.nx)
         p = ca.SX.sym("p", N_PARAMS)
-        a, b, e = maps = self.node_maps()
-        glob, glob_names = self.global_terms(x, p, maps)
-        # the blocks held at every node of the NLP: the lift's, then the standing-up phase's (None: all of them)
-        held_at = self.node_blocks + ([] if self.stand_up is None else self.stand_up.node_blocks)
-        main = np.array([k for k, held in enumerate(held_at) if held is None], dtype=int)
-        groups = []
-        for name in sorted(set().union(*[held for held in held_at if held is not None])):
-            at = np.array([k for k, held in enumerate(held_at) if held is not None and name in held])
-            groups.append(NodeGroup(name, self.block_function(name), self.block_rows(name), at))
-        a, b, e, weights, lbg, ubg, labels = self.all_nodes(maps)
-        nodes = NodeTerms(self.node_function, a, b, e, weights, lbg, ubg,
-                          n_var=self.flavour.nz_variables, groups=groups, main_nodes=main)
-        return build_named(x, p, nodes, self.node_names, glob, glob_names, self.task.solver,
-                           f"{self.name}_node", 2.0 if self.flavour.kind == "sagittal" else 5.0, ipopt_options,
-                           node_labels=labels)
+        maps = self.node_maps()
+        glob, glob_names = self.global_terms(x, p, maps, omit=self.tied_blocks() if tied else ())
+        nodes = self.node_terms(maps, active)
+        nv = self.flavour.nz_variables
+        full = node_derivatives(self.node_function, nv, f"{self.name}_node")
+        working = nodes.working_set()
+        needed = {n for n, rows in nodes.blocks.items() if np.any(working[np.ix_(rows, ~nodes.full)])}
+        blocks = {n: node_derivatives(self.block_function(n), nv, f"{self.name}_{n}") for n in sorted(needed)}
+        sv = self.task.solver
+        built = build_nlp(x, p, nodes, glob, ipopt_options(sv, options), full, blocks, f"{self.name}_node",
+                          (2.0 if self.flavour.kind == "sagittal" else 5.0) if sv.progress else None,
+                          self.tie() if tied else None)
+        _, _, _, _, _, _, labels = self.all_nodes(maps)
+        names = [f"{labels[k]}:{self.node_names[r]}" for k, r in zip(built.nlp.row_node, built.nlp.row_in_fn,
+                                                                       strict=True)] + glob_names
+        built.names = names
+        built.node_keys = self.node_keys()
+        return built, names
 
     # ----------------------------------------------------------------------------------------------------------
     def report_function(self) -> ca.Function:

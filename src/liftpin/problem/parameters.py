@@ -4,9 +4,10 @@ Everything that differs between two people of the same model (segment lengths an
 centres of mass, inertias, strength peaks, foot dimensions, body weight) enters the node function as a named
 symbol of :class:`SubjectParameters` instead of a number baked into the expression graph. The node function's
 input is ``[z; theta]``: the node variables and then the parameter vector, whose values ride in the constant part
-``b`` of the node map ``z_k = A_k x + b_k``. The generated C code, hence the compiled library and its cache key
-(:mod:`liftpin.problem.compiled`), is then the same for every subject of one *structure*: model, sex and age group
-(they choose the strength-curve rows), and the task.
+``b`` of the node map ``z_k = A_k x + b_k``. The node function's algorithm, hence its derivatives' instruction
+tapes and their cache key (:mod:`liftpin.kernels.tape`, :func:`liftpin.problem.assembly.function_digest`), is then
+the same for every subject of one *structure*: model, sex and age group (they choose the strength-curve rows), and
+the task.
 
 Entries that are exactly zero stay structural zeros (a joint offset along one axis only, a diagonal inertia):
 they are zero for every subject of a model because the skeleton puts them there, and keeping them out of the

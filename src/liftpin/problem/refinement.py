@@ -155,3 +155,30 @@ def peak_times(margin: Margin, found: list[tuple[int, int]], s: np.ndarray, xtol
     better = np.maximum(fc, fd) >= value(at)
     return [float(b) if inside and ok else float(a) for a, b, inside, ok in zip(at, best, interior, better,
                                                                                   strict=True)]
+
+
+BRACKET_REACH = 8  # check-grid intervals: a new peak this close to a node of its block is bracketed
+
+
+def bracket_times(new: Mapping[float, Iterable[str]], known_s: np.ndarray,
+                  node_blocks: Sequence[frozenset[str] | None], spacing: float,
+                  reach: float = BRACKET_REACH) -> dict[float, set[str]]:
+    """Constraint-only nodes that bracket the drifting peaks of ``new`` (time -> blocks, as
+    :func:`refinement_times` gives): where a peak lies within ``reach`` check-grid intervals (``spacing``, in
+    normalised time) of a constraint-only node that holds its block, the row's maximum between those nodes has
+    moved with the solution, as it does every round when nodes are only ever added at the peaks (the exchange
+    method converges to the final peak one bisection a round). Holding the block also midway to that node and as
+    far beyond the peak brackets the peak's next places at once. A node that holds every block (None in
+    ``node_blocks``) is no constraint-only node and brackets nothing. Times outside (0, 1) are left out."""
+    out: dict[float, set[str]] = {}
+    for t, blocks in new.items():
+        for block in blocks:
+            held = np.array([v for v, b in zip(known_s, node_blocks, strict=True) if b is not None and block in b])
+            if not len(held):
+                continue
+            near = float(held[np.argmin(np.abs(held - t))])
+            if 0.0 < abs(t - near) < reach * spacing:
+                for extra in (0.5 * (t + near), t + 0.5 * (t - near)):
+                    if 0.0 < extra < 1.0:
+                        merge_time(out, float(extra), {block})
+    return out

@@ -87,19 +87,6 @@ def least_squares(b: np.ndarray, target: np.ndarray) -> np.ndarray:
     return ctrl
 
 
-def node_entries(b: SplineBasis, k: int, n: int, base: int, p_index) -> tuple[list[int], list[int], list[float]]:
-    """Sparse rows of node ``k``'s input ``z = [q (n), q' (n), q'' (n), ...]`` in terms of the control points:
-    (row ``base + offset + j``, column ``p_index(i, j)``, basis value) for every non-zero basis entry."""
-    rows, cols, vals = [], [], []
-    for j in range(n):
-        for mat, off in ((b.values, 0), (b.d1, n), (b.d2, 2 * n)):
-            for i in np.nonzero(mat[k])[0]:
-                rows.append(base + off + j)
-                cols.append(p_index(i, j))
-                vals.append(float(mat[k, i]))
-    return rows, cols, vals
-
-
 def trapezoid_weights(s: np.ndarray) -> np.ndarray:
     """Trapezoid quadrature weights of the nodes ``s`` (sum = s[-1] - s[0])."""
     w = np.zeros_like(s)

@@ -89,7 +89,7 @@ class StandUp:
     def _values(self, x: np.ndarray, s: np.ndarray) -> np.ndarray:
         """The node constraint rows [rows x len(s)] of ``x`` at the phase's times ``s``."""
         s = np.asarray(s, dtype=float)
-        return np.array(self.prob.node_function.map(len(s))(self.node_inputs(x, s))[0])
+        return self.prob.node_rows(self.node_inputs(x, s))[0]
 
     def _margin_of(self, g: np.ndarray) -> np.ndarray:
         """:meth:`margin` of node values ``g`` [rows x samples] of the phase."""
@@ -194,7 +194,7 @@ class StandUp:
         prob = self.prob
         lay = prob.layout
         z = self.node_inputs(x, self.s)
-        effort = np.array(prob.node_function.map(len(self.s))(z)[1]).ravel()  # T_up · effort at each node
+        effort = prob.node_rows(z)[1]  # T_up · effort at each node
         end = lay.return_points(x)[-1, : lay.n]
         return {"time_s": float(x[lay.tr_index]), "effort_integral": float(self.weights @ effort),
                 "end_posture_rad": dict(zip(prob.flavour.independent, map(float, end), strict=True)),

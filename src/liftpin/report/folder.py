@@ -61,7 +61,7 @@ def read_prediction(folder: str | Path) -> PredictionFolder:
     task_data = _read_json(task_path)
     task_data.pop("source", None)
     try:
-        task = task_from_dict(task_data, str(task_path))
+        task = task_from_dict(task_data, str(task_path), record=True)
     except LiftpinError as err:
         raise LiftpinError(f"{task_path}: {err}") from None
     csv = folder / "trajectories.csv"
