@@ -1,14 +1,16 @@
-"""Speed of the verified reference predictions against issue 13's targets, and where the time goes.
+"""Speed of the verified reference predictions against issue 37's targets, and where the time goes.
 
 For each pipeline (default: the 2D reference, the 1998 case and the 3D reference) one prediction, checked between
-the nodes as ``liftpin predict`` does, with the compile cache warm (a build before the timed run compiles what
-the pipeline asks to compile; the 3D node derivatives run interpreted, since gcc runs out of memory compiling
-them here). Printed per IPOPT run: iterations, problem size, wall time in each NLP function (CasADi's own
-measurement: objective, constraints, gradient, Jacobian, Lagrangian Hessian, progress callback) and the rest,
-which is IPOPT itself (mostly the linear solves of its KKT system); then the Python time outside the runs (build,
-initial guess, between-node checks). Then a summary against the targets (2D ≤ 2 s, 1998 ≤ 0.5 s, 3D ≤ 10 s, each
-build + solve) and the Moco ratio of ``benchmarks/moco_baseline.py`` (read from its last ``runs.json``; run that
-script first, ``make bench`` does).
+the nodes as ``liftpin predict`` does, with the cache warm (a build before the timed run leaves the node
+derivatives' instruction tapes and the native kernels on disk, see ``liftpin.kernels``). Printed per IPOPT run:
+iterations, problem size (variables, rows given to IPOPT, nodes), wall time in each NLP function (objective,
+constraints, gradient, Jacobian, Lagrangian Hessian, progress callback) and the rest, which is IPOPT itself (its
+linear algebra: the KKT factorisations of ``liftpin/kernels/kkt.c``); then the Python time outside the runs
+(build, initial guess, between-node checks). Then a summary against the targets (2D ≤ 1.5 s, 1998 ≤ 0.5 s,
+3D ≤ 20 s, each build + solve), the trust line (W and T against the predictions before issue 37, kept in
+``benchmarks/results/reference_issue37.json``, and the new solution's objective under that run's normalisation
+of Eq. 9: a different local optimum passes when its objective is no worse) and the Moco ratio of
+``benchmarks/moco_baseline.py`` (read from its last ``runs.json``; run that script first, ``make bench`` does).
 
 Run: ``python benchmarks/profile.py [PIPELINE ...] [--readme]``; ``--readme`` rewrites the README block
 ``speed`` with the summary.
@@ -24,6 +26,8 @@ import platform
 import time
 from pathlib import Path
 
+import numpy as np
+
 from liftpin.model import load_model
 from liftpin.problem.lift_problem import LiftProblem
 from liftpin.solve import predict
@@ -34,8 +38,10 @@ from readme_blocks import machine, tree_commit, write_block
 
 REPO = Path(__file__).resolve().parents[1]
 DEFAULT = ["pipelines/subject8_2d.toml", "pipelines/ayoub1998_sagittal5_16kg.toml", "pipelines/subject8_3d.toml"]
-TARGETS_S = {"subject8_2d": 2.0, "ayoub1998_sagittal5_16kg": 0.5, "subject8_3d": 10.0}  # issue 13
-MOCO_GOAL = 50.0  # issue 13: liftpin >= 50x faster than Moco at the same mesh density
+TARGETS_S = {"subject8_2d": 1.5, "ayoub1998_sagittal5_16kg": 0.5, "subject8_3d": 20.0}  # issue 37
+MOCO_GOAL = 50.0  # issue 37: liftpin >= 50x faster than Moco at the same mesh density
+REFERENCE = REPO / "benchmarks" / "results" / "reference_issue37.json"  # the predictions before issue 37
+TRUST_PERCENT = 2.0  # issue 37: W and T within 2 % of the reference, or an objective no worse
 MOCO_RUNS = REPO / "benchmarks" / "out" / "moco" / "runs.json"
 FUNCTIONS = ("nlp_f", "nlp_g", "nlp_grad_f", "nlp_jac_g", "nlp_hess_l", "callback_fun")
 
@@ -45,7 +51,8 @@ def profile(path: Path) -> dict:
     task = dataclasses.replace(task, solver=dataclasses.replace(task.solver, progress=False))
     subject = load_subject(task.study.subject)
     # warm the tape cache (liftpin.kernels): the timed run below finds the node derivatives' tapes on disk
-    LiftProblem(task, subject, load_model(task.study.model, subject)).build()
+    prob = LiftProblem(task, subject, load_model(task.study.model, subject))
+    built, _ = prob.build()
     t0 = time.perf_counter()
     sol = predict(task, subject, progress=False)
     total = time.perf_counter() - t0
@@ -72,11 +79,44 @@ def profile(path: Path) -> dict:
     if by_block:
         print("  constraint-only nodes by block: " + ", ".join(f"{b} {n}" for b, n in sorted(by_block.items())))
     hess = sum(r.timings.get("nlp_hess_l", 0.0) for r in sol.runs)
-    return {"name": task.study.name, "model": task.study.model, "total_s": total, "runs": len(sol.runs),
+    trust = against_reference(task.study.name, built, sol.runs[-1].x, sol.weight_N, sol.lift_time_s,
+                              task.objective.w_end_discomfort)
+    if trust:
+        print(f"  against the prediction before issue 37: {trust['words']}")
+    return {"trust": trust, "name": task.study.name, "model": task.study.model, "total_s": total, "runs": len(sol.runs),
             "iterations": sum(r.iterations for r in sol.runs), "ipopt_s": runs_s - functions_s,
             "functions_s": functions_s, "hessian_s": hess, "outside_s": outside, "weight_N": sol.weight_N,
             "lift_time_s": sol.lift_time_s, "trusted": sol.success,
             "nodes": sol.sizes.get("nodes"), "constraints": sol.sizes.get("constraints")}
+
+
+def against_reference(name: str, built, x: np.ndarray, weight_N: float, lift_time_s: float,  # noqa: N803
+                      w_end_discomfort: float) -> dict | None:
+    """The new prediction against the one before issue 37 (``REFERENCE``; None for another pipeline): W and T
+    [%], and both solutions' objectives evaluated by today's NLP (lower is better) under the reference's
+    objective weights: its normalisation of Eq. 9 for ``max_weight``; for ``min_effort`` the effort plus
+    ``w_end_discomfort`` times the end discomfort, which need no normalisation. ``ok``: W and T within
+    ``TRUST_PERCENT``, or an objective no worse (to 1e-6 relative)."""
+    if not REFERENCE.is_file():
+        return None
+    ref = json.loads(REFERENCE.read_text()).get(name)
+    if ref is None:
+        return None
+    n = ref["normalization"]
+    p = ([n["c_effort"], n["c_weight"], n.get("c_discomfort", 0.0)] if ref["objective_kind"] == "max_weight"
+         else [1.0, 0.0, w_end_discomfort])
+    old = built.f(np.asarray(ref["decision_vector"]), p)
+    new = built.f(x, p)
+    d_w = 100 * (weight_N / ref["weight_N"] - 1)
+    d_t = 100 * (lift_time_s / ref["lift_time_s"] - 1)
+    near = abs(d_w) <= TRUST_PERCENT and abs(d_t) <= TRUST_PERCENT
+    return {"ok": bool(near or new <= old + 1e-6 * abs(old)), "dW": d_w, "dT": d_t, "objective_ref": old,
+            "objective_new": new, "words": _trust_words(d_w, d_t, old, new)}
+
+
+def _trust_words(d_w: float, d_t: float, old: float, new: float) -> str:
+    return (f"W {d_w:+.1f} %, T {d_t:+.1f} %; objective under its objective weights {new:.6f} against {old:.6f} "
+            f"({'no worse' if new <= old + 1e-6 * abs(old) else 'worse'})")
 
 
 def moco_ratio() -> str:
@@ -102,10 +142,11 @@ def summary(rows: list[dict], commit: str, speed: str) -> str:
     """The README's speed block; ``speed``: the machine's speed during the runs, in words."""
     lines = [f"Measured by `python benchmarks/profile.py` (`make bench`) at commit {commit} on {machine()} "
              f"({platform.machine()}, Python {platform.python_version()}), one process, "
-             f"compile cache warm. Machine speed during the runs: {speed}.", "",
+             f"tape cache warm. Machine speed during the runs: {speed}.", "",
              "| case | target | build + solve | vs target | IPOPT runs | iterations | nodes / constraints (last run) "
-             "| IPOPT's own work | NLP functions (Hessian) | outside the runs | W [N] | T [s] |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "| IPOPT's own work | NLP functions (Hessian) | outside the runs | W [N] | T [s] "
+             "| against before issue 37 |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         target = TARGETS_S.get(r["name"])
         verdict = "" if target is None else ("met" if r["total_s"] <= target else f"{r['total_s'] / target:.0f}x over")
@@ -113,9 +154,20 @@ def summary(rows: list[dict], commit: str, speed: str) -> str:
             f"| `{r['name']}` | {'' if target is None else f'≤ {target:g} s'} | {r['total_s']:.1f} s | {verdict} | "
             f"{r['runs']} | {r['iterations']} | {r['nodes']} / {r['constraints']} | {r['ipopt_s']:.1f} s | "
             f"{r['functions_s']:.1f} s ({r['hessian_s']:.1f} s) | {r['outside_s']:.1f} s | {r['weight_N']:.1f} | "
-            f"{r['lift_time_s']:.3f} |")
-    lines += ["", moco_ratio()]
+            f"{r['lift_time_s']:.3f} | {_trust_cell(r['trust'])} |")
+    lines += ["", "Against before issue 37: W and T of the prediction before the speed work "
+              "(`benchmarks/results/reference_issue37.json`), and both objectives under that prediction's "
+              "normalisation of Eq. 9 (lower is better; issue 37 asks W and T within 2 % or an objective no worse).",
+              "", moco_ratio()]
     return "\n".join(lines)
+
+
+def _trust_cell(trust: dict | None) -> str:
+    if trust is None:
+        return ""
+    cell = (f"W {trust['dW']:+.1f} %, T {trust['dT']:+.1f} %; objective {trust['objective_new']:.4f} vs "
+            f"{trust['objective_ref']:.4f}")
+    return cell + (" (ok)" if trust["ok"] else " (**not met**)")
 
 
 def main() -> None:

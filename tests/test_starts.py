@@ -1,5 +1,5 @@
 """``solver.initial_lift_times_s`` and ``solver.initial_weights_N``: a lift is solved from several initial guesses
-and the best clean start is kept (the 1998 case has local optima about 20 % apart in effort); for ``max_weight``
+and the best clean start is kept (the 1998 case has several local optima); for ``max_weight``
 every start's Eq. 9 is normalised by the best runs A and B of all starts, so that the objectives compare. The
 options are refused by name where they do not apply."""
 
@@ -35,8 +35,9 @@ def test_min_effort_keeps_the_best_clean_start_and_lists_every_start() -> None:
     assert all(r.superseded for r in sol.runs if not r.label.startswith(kept_label))
     # within the kept start only a failed run is superseded (a refinement re-solve repeated cold, see Refiner)
     assert all(not r.converged for r in sol.runs if r.label.startswith(kept_label) and r.superseded)
-    # the starts do reach different optima here, so the choice matters (not a vacuous test)
-    assert np.ptp([s["objective"] for s in sol.starts]) > 0.01
+    # the starts do reach different optima here (IPOPT converges to 1e-8), so the choice matters (not a vacuous
+    # test); how far apart depends on the solver's path (20 % before the working set of issue 37, 0.03 % now)
+    assert np.ptp([s["objective"] for s in sol.starts]) > 1e-4
 
 
 def test_one_start_is_one_sequence() -> None:

@@ -106,6 +106,43 @@ def _single_thread():
 
 
 # --- initial guess -----------------------------------------------------------------------------------------------
+class PostureSolvers:
+    """The two static-posture NLPs of a problem, built once for both ends of the lift and every weight: ``reach``
+    brings the box as close to its place as the node constraints allow, ``posture`` imposes the place and
+    minimises static effort. Parameters ``p = (box weight [N], box centre x [m], box bottom z [m])``."""
+
+    def __init__(self, prob: LiftProblem) -> None:
+        from liftpin.problem.assembly import ipopt_options
+
+        fl, task = prob.flavour, prob.task
+        n = fl.n
+        self.q, self.p = ca.SX.sym("q", n), ca.SX.sym("p", 3)
+        self.z = ca.vertcat(self.q, ca.SX.zeros(2 * n + fl.n_channels), self.p[0], 1.0, 1.0, fl.params.values)
+        g_node, self.o = prob.node_function(self.z)
+        centre = fl.params.bind(fl.box_centre_of(fl.q_full(self.q)))
+        self.g = ca.vertcat(g_node, centre[0] - self.p[1], centre[2] - task.box.height_m / 2 - self.p[2])
+        self.n_node = len(prob.node_names)
+        opts = {k: v for k, v in ipopt_options(task.solver).items() if k in ("ipopt.linear_solver", "ipopt.hsllib")}
+        opts.update({"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes", "ipopt.max_iter": 500})
+        x = self.q
+        self.reach = ca.nlpsol("reach", "ipopt", {"x": x, "p": self.p, "g": self.g[:self.n_node],
+                                                  "f": ca.sumsqr(self.g[self.n_node:]) + 1e-4 * self.o}, opts)
+        self.posture = ca.nlpsol("posture", "ipopt", {"x": x, "p": self.p, "g": self.g,
+                                                      "f": self.o + 1e-3 * ca.sumsqr(x)}, opts)
+
+    @classmethod
+    def of(cls, prob: LiftProblem) -> PostureSolvers:
+        """The problem's own (made on first use)."""
+        if getattr(prob, "_posture_solvers", None) is None:
+            prob._posture_solvers = cls(prob)
+        return prob._posture_solvers
+
+    def bound(self, values: list[float]) -> tuple[ca.SX, ca.SX, ca.SX, ca.SX]:
+        """``(q, z, g, o)`` with the parameters replaced by ``values`` (for the infeasibility diagnosis)."""
+        z, g, o = ca.substitute([self.z, self.g, self.o], [self.p], [ca.DM(values)])
+        return self.q, z, g, o
+
+
 def predict_posture(prob: LiftProblem, s: float, weight_N: float) -> np.ndarray:  # noqa: N803
     """Static posture [rad] of the independent joints holding the box at its start (``s = 0``) or end (``s = 1``)
     location, by minimum static effort subject to every node constraint at that time (the matching fixed posture
@@ -113,41 +150,36 @@ def predict_posture(prob: LiftProblem, s: float, weight_N: float) -> np.ndarray:
     fl, lay, task = prob.flavour, prob.layout, prob.task
     loc = task.start if s == 0.0 else task.end
     n = fl.n
-    q = ca.SX.sym("q", n)
-    z = ca.vertcat(q, ca.SX.zeros(2 * n + fl.n_channels), weight_N, 1.0, 1.0, fl.params.values)
-    g_node, o = prob.node_function(z)
-    centre = fl.params.bind(fl.box_centre_of(fl.q_full(q)))
-    g = ca.vertcat(g_node, centre[0] - loc.box_x_m, centre[2] - task.box.height_m / 2 - loc.box_bottom_z_m)
-    lb_node, ub_node = (v[:, 0] for v in prob.bounds_at(np.array([s])))
-    free = np.array([b.startswith("experiment_") for b in prob._row_block])
-    lb_node, ub_node = np.where(free, -np.inf, lb_node), np.where(free, np.inf, ub_node)
-    lbg, ubg = np.concatenate([lb_node, [0, 0]]), np.concatenate([ub_node, [0, 0]])
     lbx, ubx = prob.bounds()
     row = 0 if s == 0.0 else lay.n_ctrl - 1
     lo = np.array([lbx[lay.p_index(row, j)] for j in range(n)])
     hi = np.array([ubx[lay.p_index(row, j)] for j in range(n)])
     if np.all(lo == hi):  # the whole posture is given
         return lo
-    opts = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes", "ipopt.max_iter": 500}
+    solvers = PostureSolvers.of(prob)
+    values = [float(weight_N), loc.box_x_m, loc.box_bottom_z_m]
+    lb_node, ub_node = (v[:, 0] for v in prob.bounds_at(np.array([s])))
+    free = np.array([b.startswith("experiment_") for b in prob._row_block])
+    lb_node, ub_node = np.where(free, -np.inf, lb_node), np.where(free, np.inf, ub_node)
+    lbg, ubg = np.concatenate([lb_node, [0, 0]]), np.concatenate([ub_node, [0, 0]])
+    n_node, reach, solver = solvers.n_node, solvers.reach, solvers.posture
     # phase 1: get the box as close to its place as the other constraints allow; phase 2: impose the place
-    n_node = len(prob.node_names)
-    reach = ca.nlpsol("reach", "ipopt", {"x": q, "f": ca.sumsqr(g[n_node:]) + 1e-4 * o, "g": g[:n_node]}, opts)
-    solver = ca.nlpsol("posture", "ipopt", {"x": q, "f": o + 1e-3 * ca.sumsqr(q), "g": g}, opts)
     best, seeds = None, []
     with _single_thread():
         for guess in GUESSES["low" if s == 0.0 else "high"]:
             seed_q = np.clip([guess.get(name, 0.0) for name in fl.independent], lo, hi)
             seeds.append(seed_q)
-            near = reach(x0=seed_q, lbx=lo, ubx=hi, lbg=lbg[:n_node], ubg=ubg[:n_node])
-            trial = solver(x0=near["x"], lbx=lo, ubx=hi, lbg=lbg, ubg=ubg)
+            near = reach(x0=seed_q, p=values, lbx=lo, ubx=hi, lbg=lbg[:n_node], ubg=ubg[:n_node])
+            trial = solver(x0=near["x"], p=values, lbx=lo, ubx=hi, lbg=lbg, ubg=ubg)
             if solver.stats()["success"] and (best is None or float(trial["f"]) < float(best["f"])):
                 best = trial
         if best is None:  # why not: reach on kinematics only, then the binding constraints (problem/diagnosis.py)
             from liftpin.problem.diagnosis import explain
 
+            q, z, g, o = solvers.bound(values)
             diagnosis = explain(prob, q, z, g, o, lbg, ubg, lo, hi, seeds)
             if diagnosis.q is not None:  # a posture violating nothing exists: the solve failed, not the task
-                trial = solver(x0=diagnosis.q, lbx=lo, ubx=hi, lbg=lbg, ubg=ubg)
+                trial = solver(x0=diagnosis.q, p=values, lbx=lo, ubx=hi, lbg=lbg, ubg=ubg)
                 best = trial if solver.stats()["success"] else None
             if best is None:
                 margin = task.motion.end_range_margin_deg if s == 1.0 else 0.0

@@ -9,6 +9,7 @@
 
 from __future__ import annotations
 
+import functools
 import re
 from collections.abc import Sequence
 
@@ -60,8 +61,16 @@ class SymbolicDynamics:
         self.a = ca.SX.sym("a", model.nv)
         self.f_ext = ca.SX.sym("f_ext", 6, len(self.wrench_frames))
         self._cache: dict[tuple[str, str], ca.Function] = {}
-        self.rnea = self._build_rnea()
-        self.total_mass = center_of_mass(self.tree, self.tree.forward(self.q))[1]
+
+    @functools.cached_property
+    def rnea(self) -> ca.Function:
+        """``rnea(q, v, a, f_ext) -> tau`` (built on first use)."""
+        return self._build_rnea()
+
+    @functools.cached_property
+    def total_mass(self) -> ca.SX:
+        """Total mass of the model [kg] (bodies welded to the world included)."""
+        return center_of_mass(self.tree, self.tree.forward(self.q))[1]
 
     def _build_rnea(self) -> ca.Function:
         fp = self.tree.forward(self.q, self.v, self.a, with_gravity=True)

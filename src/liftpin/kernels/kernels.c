@@ -22,16 +22,17 @@ enum {
   OP_OUTPUT = 46, OP_LOG1P = 93, OP_EXPM1 = 94, OP_HYPOT = 95
 };
 
-int lp_abi_version(void) { return 4; }
+int lp_abi_version(void) { return 7; }
 
-/* Evaluate a tape at m points at once.
+/* Evaluate a tape at the points k0 .. k1-1 of m.
  *
  * Instruction i is (op[i], a[i], b[i], o[i]): w[o] = op(w[a], w[b]); OP_CONST: w[o] = consts[a];
  * OP_INPUT: w[o] = in[a]; OP_OUTPUT: out[b] = w[a]. Every register, input and output entry is a row of m
  * values (the points contiguous): w [n_reg x m], in [n_in x m], out [n_out x m]. Returns the first unknown
  * operation code plus one, or 0. */
-int lp_tape_eval(int64_t n_instr, const uint8_t* op, const int32_t* a, const int32_t* b, const int32_t* o,
-                 const double* consts, int64_t m, const double* in, double* out, double* w) {
+static int tape_range(int64_t n_instr, const uint8_t* op, const int32_t* a, const int32_t* b, const int32_t* o,
+                      const double* consts, int64_t m, int64_t k0, int64_t k1, const double* in, double* out,
+                      double* w) {
   int64_t i = -1, k;
   double* r = w;
   const double *x = w, *y = w;
@@ -58,16 +59,17 @@ int lp_tape_eval(int64_t n_instr, const uint8_t* op, const int32_t* a, const int
     table[OP_LOG1P] = &&L_LOG1P; table[OP_EXPM1] = &&L_EXPM1; table[OP_HYPOT] = &&L_HYPOT;
     ready = 1;
   }
+  if (n_instr <= 0 || k1 <= k0) return 0;
 #define CASE(name) L_##name
 #define NEXT                                                                              \
   if (++i >= n_instr) return 0;                                                           \
   r = w + (int64_t)o[i] * m; x = w + (int64_t)a[i] * m; y = w + (int64_t)b[i] * m;      \
   goto *table[op[i]]
-#define OPL(expr) for (k = 0; k < m; k++) { expr; } NEXT
+#define OPL(expr) for (k = k0; k < k1; k++) { expr; } NEXT
   NEXT;
 #else
 #define CASE(name) case OP_##name
-#define OPL(expr) for (k = 0; k < m; k++) { expr; } break
+#define OPL(expr) for (k = k0; k < k1; k++) { expr; } break
   for (i = 0; i < n_instr; i++) {
     r = w + (int64_t)o[i] * m; x = w + (int64_t)a[i] * m; y = w + (int64_t)b[i] * m;
     switch (op[i]) {
@@ -135,6 +137,13 @@ unknown:
 #undef OPL
 }
 
+
+/* Evaluate a tape at m points (see tape_range). */
+int lp_tape_eval(int64_t n_instr, const uint8_t* op, const int32_t* a, const int32_t* b, const int32_t* o,
+                 const double* consts, int64_t m, const double* in, double* out, double* w) {
+  return tape_range(n_instr, op, a, b, o, consts, m, 0, m, in, out, w);
+}
+
 /* out[dst[i]] += vals[src[i]] * coef[i] for i = 0 .. n-1, in that order (a planned sparse product). */
 void lp_scatter(int64_t n, const int64_t* dst, const int64_t* src, const double* coef, const double* vals,
                 double* out) {
@@ -145,16 +154,15 @@ void lp_scatter(int64_t n, const int64_t* dst, const int64_t* src, const double*
 /* The upper triangle of sum_k A_k^T H_k A_k, accumulated into the dense nx x nx row-major matrix X.
  *
  * H_k [nv x nv] is node k's symmetric Hessian, given by its upper triangle: pattern (h_row[e] <= h_col[e]),
- * values H[k * n_h + e]. A_k [nv x nx] is the node's map, rows k*nv .. k*nv+nv-1 of a CSR matrix (a_ptr,
- * a_col, a_val). Only X[c1][c2] with c1 <= c2 is written. */
+ * values H[e * m + k] (a tape's output: the m nodes of an entry contiguous). A_k [nv x nx] is the node's map,
+ * rows k*nv .. k*nv+nv-1 of a CSR matrix (a_ptr, a_col, a_val). Only X[c1][c2] with c1 <= c2 is written. */
 void lp_hess_assemble(int64_t m, int64_t nv, int64_t n_h, const int32_t* h_row, const int32_t* h_col,
                       const double* H, const int64_t* a_ptr, const int32_t* a_col, const double* a_val,
                       int64_t nx, double* X) {
   int64_t k, e, p, q;
   for (k = 0; k < m; k++) {
-    const double* hk = H + k * n_h;
     for (e = 0; e < n_h; e++) {
-      double h = hk[e];
+      double h = H[e * m + k];
       int64_t ra = k * nv + h_row[e], rb = k * nv + h_col[e];
       int diag = h_row[e] == h_col[e];
       if (h == 0.) continue;

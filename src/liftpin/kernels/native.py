@@ -19,7 +19,7 @@ from pathlib import Path
 from liftpin.exceptions import LiftpinError
 
 SOURCES = (Path(__file__).with_name("kernels.c"), Path(__file__).with_name("kkt.c"))
-ABI_VERSION = 4  # lp_abi_version() of kernels.c
+ABI_VERSION = 7  # lp_abi_version() of kernels.c
 FLAGS = ("-O3", "-march=native", "-fPIC", "-shared", "-fno-fast-math", "-ffp-contract=off")
 
 

@@ -30,6 +30,7 @@ OP_CONST, OP_INPUT, OP_OUTPUT = 44, 45, 46
 TAPE_FORMAT = 2  # bump when the stored arrays change
 
 
+
 def _operation_codes() -> dict[str, int]:
     """The operation codes the installed CasADi gives, probed on one-instruction functions (kernels.c hard-codes
     CasADi's; :func:`check_operation_codes` compares them)."""
@@ -210,6 +211,21 @@ class Tape:
                        patterns("in"), patterns("out"))
 
     # --- evaluating ------------------------------------------------------------------------------------------
+    def run(self, x: np.ndarray) -> np.ndarray:
+        """Evaluate at ``m`` points the inputs ``x`` [total input non-zeros x m] (C-contiguous, every input's
+        non-zeros one after the other); all outputs [total output non-zeros x m] (:attr:`out_offsets`)."""
+        m = x.shape[1]
+        y = (np.empty if self._all_written else np.zeros)((int(self.out_offsets[-1]), m))
+        work = self._work.get(m)
+        if work is None:
+            work = self._work[m] = np.empty(self.n_reg * m)
+            while len(self._work) > 4:  # a few batch sizes in use at once
+                self._work.pop(next(iter(self._work)))
+        status = native.library().lp_tape_eval(*self._static, m, x.ctypes.data, y.ctypes.data, work.ctypes.data)
+        if status:
+            raise LiftpinError(f"tape {self.name}: operation code {status - 1} is not implemented")
+        return y
+
     def __call__(self, *inputs: np.ndarray) -> list[np.ndarray]:
         """Evaluate at ``m`` points: input ``i`` as [nnz_in(i) x m] (or [nnz_in(i)]: the same at every point;
         a scalar for a 1-entry input), outputs as [nnz_out(j) x m] arrays (non-zeros in CasADi's storage order,

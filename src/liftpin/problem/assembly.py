@@ -145,6 +145,35 @@ class GlobalTerms:
     ubg: np.ndarray
 
 
+@dataclass
+class GlobalFunctions:
+    """:class:`GlobalTerms` over the free variables ``xi`` of a :class:`Tie`, with their derivatives:
+    ``f(xi, p) -> (f, ∇f)``, ``g(xi, p) -> (g, ∂g/∂xi)``, ``h(xi, p, σ, λ) -> triu ∇²(σ f + λᵀ g)``. They do
+    not change with the grid, so a problem makes them once."""
+
+    f: ca.Function
+    g: ca.Function
+    h: ca.Function
+    lbg: np.ndarray
+    ubg: np.ndarray
+
+    @classmethod
+    def of(cls, x_sx: ca.SX, p_sx: ca.SX, glob: GlobalTerms, tie: Tie) -> GlobalFunctions:
+        xi = ca.SX.sym("xi", tie.n_free)
+        x_of_xi = tie.expand_sx(xi)
+        f, g = ca.substitute(glob.f, x_sx, x_of_xi), ca.substitute(glob.g, x_sx, x_of_xi)
+        lam_f, lam_g = ca.SX.sym("lam_f"), ca.SX.sym("lam_gg", g.numel())
+        return cls(ca.Function("f_glob", [xi, p_sx], [f, ca.gradient(f, xi)]),
+                   ca.Function("g_glob", [xi, p_sx], [g, ca.jacobian(g, xi)]),
+                   ca.Function("h_glob", [xi, p_sx, lam_f, lam_g],
+                               [ca.triu(ca.hessian(lam_f * f + ca.dot(lam_g, g), xi)[0])]),
+                   np.asarray(glob.lbg, dtype=float), np.asarray(glob.ubg, dtype=float))
+
+    @property
+    def n_rows(self) -> int:
+        return self.g.size1_out(0)
+
+
 @dataclass(frozen=True)
 class Tie:
     """Decision variables tied to others by linear identities of the problem (a static start holds the first
@@ -224,12 +253,15 @@ class _Batch:
         self.a_ptr = self.a_var.indptr.astype(np.int64)
         self.a_col = self.a_var.indices.astype(np.int32)
         self.a_val = np.ascontiguousarray(self.a_var.data, dtype=float)
-
-    def node_columns(self) -> list[np.ndarray]:
-        """The decision-vector columns each node of the batch depends on (through its differentiated inputs)."""
-        nv = self.d.nv
-        ptr, col = self.a_var.indptr, self.a_var.indices
-        return [np.unique(col[ptr[k * nv]:ptr[(k + 1) * nv]]) for k in range(self.m)]
+        # the batch's node inputs [nz x m] as one gather from the stacked node inputs [N*nz]
+        self.z_gather = (np.arange(nz)[:, None] + nodes[None, :] * nz).astype(np.int64)
+        # the Hessian tape's input buffer [nz + 1 + ng x m]: z, σ w_k, λ (rows not selected stay 0)
+        self.h_in = np.zeros((nz + 1 + derivs.ng, self.m))
+        self.h_lam = ((nz + 1 + rows_in_fn) * self.m + node_pos).astype(np.int64)  # flat positions of λ
+        if weights is not None:
+            self.h_weights = np.asarray(weights, dtype=float)
+        self.h_args = (self.m, nv, len(self.h_row), self.h_row.ctypes.data, self.h_col.ctypes.data)
+        self.a_args = (self.a_ptr.ctypes.data, self.a_col.ctypes.data, self.a_val.ctypes.data)
 
     def jac_triplets(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """(output row, x column, index into the Jacobian tape's values [nnz x m] flattened, A coefficient) of
@@ -284,22 +316,16 @@ class AssembledNLP:
     """f, g and their derivatives of :class:`NodeTerms` + :class:`GlobalTerms`, evaluated by tapes and
     assembled by the native kernels; ``row_node`` / ``row_in_fn`` name each node row given to IPOPT."""
 
-    def __init__(self, x_sx: ca.SX, p_sx: ca.SX, nodes: NodeTerms, glob: GlobalTerms,
-                 full: NodeDerivatives, blocks: dict[str, NodeDerivatives], tie: Tie | None = None) -> None:
-        tie = tie or Tie.none(x_sx.numel())
+    def __init__(self, nodes: NodeTerms, glob: GlobalFunctions, full: NodeDerivatives,
+                 blocks: dict[str, NodeDerivatives], tie: Tie, n_params: int) -> None:
         self.tie = tie
-        self.nx, self.npar = tie.n_free, p_sx.numel()
+        self.nx, self.npar = tie.n_free, n_params
         self.nodes = nodes
         nz = nodes.a.shape[0] // nodes.n_nodes
         self.nz = nz
         ng = nodes.lbg.shape[0]
         active = nodes.working_set()
         a_csr = tie.columns(sparse.csr_matrix(nodes.a))
-        xi_sx = ca.SX.sym("xi", tie.n_free)
-        x_of_xi = tie.expand_sx(xi_sx)
-        glob = GlobalTerms(ca.substitute(glob.f, x_sx, x_of_xi), ca.substitute(glob.g, x_sx, x_of_xi), glob.lbg,
-                           glob.ubg)
-        x_sx = xi_sx
         self.a_csr, self.e_csr = a_csr, sparse.csr_matrix(nodes.e)
         self.b = np.asarray(nodes.b, dtype=float)
         # rows given to IPOPT, in order: the full nodes node by node (row order), then each block's nodes
@@ -331,18 +357,15 @@ class AssembledNLP:
         self.row_in_fn = np.concatenate(row_fn) if row_fn else np.zeros(0, int)
         self.n_node_rows = out
         # global terms
-        self.f_glob = ca.Function("f_glob", [x_sx, p_sx], [glob.f, ca.gradient(glob.f, x_sx)])
-        self.g_glob = ca.Function("g_glob", [x_sx, p_sx], [glob.g, ca.jacobian(glob.g, x_sx)])
-        lam_f, lam_gg = ca.SX.sym("lam_f"), ca.SX.sym("lam_gg", glob.g.numel())
-        self.h_glob = ca.Function("h_glob", [x_sx, p_sx, lam_f, lam_gg],
-                                  [ca.triu(ca.hessian(lam_f * glob.f + ca.dot(lam_gg, glob.g), x_sx)[0])])
-        self.n_glob = glob.g.numel()
+        self.f_glob, self.g_glob, self.h_glob = glob.f, glob.g, glob.h
+        self.n_glob = glob.n_rows
         self.ng = out + self.n_glob
         self.lbg = np.concatenate([nodes.lbg[self.row_in_fn, self.row_node], glob.lbg])
         self.ubg = np.concatenate([nodes.ubg[self.row_in_fn, self.row_node], glob.ubg])
         self._plan()
         self._cache_x: bytes | None = None
         self._cache_jx: bytes | None = None
+        self._cache_z: bytes | None = None
 
     # --- plans -----------------------------------------------------------------------------------------------
     def _plan(self) -> None:
@@ -373,9 +396,13 @@ class AssembledNLP:
         self.grad_plans = [bt.grad_triplets() for bt in self.batches]
         # Hessian pattern: every pair of columns a node depends on (its node Hessian is dense), and the global one
         mask = np.zeros((nx, nx), dtype=bool)
+        column_sets = set()  # the columns each node depends on; nodes of one knot span share them
         for bt in self.batches:
-            for cols_k in bt.node_columns():
-                mask[np.ix_(cols_k, cols_k)] = True
+            ptr, col = bt.a_var.indptr, bt.a_var.indices
+            for k in range(bt.m):
+                column_sets.add(tuple(np.unique(col[ptr[k * bt.d.nv]:ptr[(k + 1) * bt.d.nv]])))
+        for cols_k in column_sets:
+            mask[np.ix_(cols_k, cols_k)] = True
         hg = Pattern.of(self.h_glob.sparsity_out(0))
         hr, hc = hg.triplets()
         mask[hr, hc] = True
@@ -396,17 +423,20 @@ class AssembledNLP:
 
     # --- evaluation ------------------------------------------------------------------------------------------
     def _z(self, x: np.ndarray, p: np.ndarray) -> np.ndarray:
-        """Node inputs [N x nz] at ``x``, ``p``."""
-        z = self.a_csr @ x + self.b
-        if self.npar:
-            z = z + self.e_csr @ p
-        return z.reshape(-1, self.nz)
+        """Node inputs, stacked node-major [N*nz], at ``x``, ``p`` (kept for the next call at the same point)."""
+        key = x.tobytes() + p.tobytes()
+        if key != self._cache_z:
+            z = self.a_csr @ x + self.b
+            if self.npar:
+                z = z + self.e_csr @ p
+            self._z_value, self._cache_z = z, key
+        return self._z_value
 
     def _values(self, x: np.ndarray, p: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
         key = x.tobytes() + p.tobytes()
         if key != self._cache_x:
             z = self._z(x, p)
-            self._vals = [bt.d.value(np.ascontiguousarray(z[bt.nodes].T)) for bt in self.batches]
+            self._vals = [bt.d.value(z[bt.z_gather]) for bt in self.batches]
             self._cache_x = key
         return self._vals
 
@@ -427,7 +457,7 @@ class AssembledNLP:
         key = x.tobytes() + p.tobytes()
         if key != self._cache_jx:
             z = self._z(x, p)
-            self._jacs = [bt.d.jac(np.ascontiguousarray(z[bt.nodes].T)) for bt in self.batches]
+            self._jacs = [bt.d.jac(z[bt.z_gather]) for bt in self.batches]
             self._cache_jx = key
         return self._jacs
 
@@ -457,15 +487,15 @@ class AssembledNLP:
         z = self._z(x, p)
         lib = native.library()
         acc = self.hess_acc
+        nz = self.nz
         for bt in self.batches:
-            lam_b = np.zeros((bt.d.ng, bt.m))
-            lam_b[bt.rows_in_fn, bt.node_pos] = lam[bt.out_rows]
-            sig = np.zeros((1, bt.m)) if bt.weights is None else (sigma * bt.weights)[None, :]
-            (h,) = bt.d.hess(np.ascontiguousarray(z[bt.nodes].T), sig, lam_b)
-            hv = np.ascontiguousarray(h.T)  # node-major [m x nnz]
-            lib.lp_hess_assemble(bt.m, bt.d.nv, len(bt.h_row), native.ptr(bt.h_row), native.ptr(bt.h_col),
-                                 native.ptr(hv), native.ptr(bt.a_ptr), native.ptr(bt.a_col), native.ptr(bt.a_val),
-                                 self.nx, native.ptr(acc))
+            buf = bt.h_in
+            buf[:nz] = z[bt.z_gather]
+            if bt.weights is not None:
+                np.multiply(bt.h_weights, sigma, out=buf[nz])
+            buf.ravel()[bt.h_lam] = lam[bt.out_rows]
+            h = bt.d.hess.run(buf)
+            lib.lp_hess_assemble(*bt.h_args, h.ctypes.data, *bt.a_args, self.nx, acc.ctypes.data)
         lib.lp_gather_clear(len(self.hess_flat), native.ptr(self.hess_flat), native.ptr(acc), native.ptr(out))
         hg = self.h_glob(x, p, sigma, lam[self.n_node_rows:])
         if hg.nnz():
@@ -560,12 +590,12 @@ class BuiltNLP:
         return out
 
 
-def build_nlp(x_sx: ca.SX, p_sx: ca.SX, nodes: NodeTerms, glob: GlobalTerms, options: dict,
+def build_nlp(nodes: NodeTerms, glob: GlobalFunctions, tie: Tie, n_params: int, options: dict,
               full: NodeDerivatives, blocks: dict[str, NodeDerivatives], label: str = "lift",
-              progress_every_s: float | None = None, tie: Tie | None = None) -> BuiltNLP:
+              progress_every_s: float | None = None) -> BuiltNLP:
     """The IPOPT solver of ``nodes`` (its working set) + ``glob``, over the free entries of ``tie``."""
     start = time.perf_counter()
-    nlp = AssembledNLP(x_sx, p_sx, nodes, glob, full, blocks, tie)
+    nlp = AssembledNLP(nodes, glob, full, blocks, tie, n_params)
     nx, npar, ng = nlp.nx, nlp.npar, nlp.ng
     scalar, dx, dg = ca.Sparsity.dense(1, 1), ca.Sparsity.dense(nx, 1), ca.Sparsity.dense(ng, 1)
 

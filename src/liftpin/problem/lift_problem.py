@@ -38,7 +38,16 @@ from scipy import sparse
 
 from liftpin.exceptions import InvalidFieldError, UnknownNameError
 from liftpin.model import LoadedModel, load_model
-from liftpin.problem.assembly import BuiltNLP, GlobalTerms, NodeTerms, Tie, build_nlp, ipopt_options, node_derivatives
+from liftpin.problem.assembly import (
+    BuiltNLP,
+    GlobalFunctions,
+    GlobalTerms,
+    NodeTerms,
+    Tie,
+    build_nlp,
+    ipopt_options,
+    node_derivatives,
+)
 from liftpin.problem.blocks import Block, disable, stack
 from liftpin.problem.constraints import NODE_CONSTRAINTS
 from liftpin.problem.discomfort import discomfort, joint_discomfort
@@ -162,8 +171,7 @@ class LiftProblem:
         g, lbg, ubg, names = stack(blocks)
         objective = nq.c_effort * nq.duration * nq.effort
         g, objective = ca.cse([g, objective])  # common subexpressions once: smaller derivative graphs
-        fl.quantities(z, static=True)  # the report's static quantities need no other parameter
-        fl.params.freeze()
+        fl.params.freeze()  # the report's static quantities (report_function) need no other parameter
         self.node_function = ca.Function("lift_node", [fl.node_input(z)], [g, objective], ["z"], ["g", "o"])
         self._g_sx, self._z_in = g, fl.node_input(z)
         self._block_functions: dict[str, ca.Function] = {}
@@ -518,6 +526,18 @@ class LiftProblem:
                                 [self.flavour.independent[j] for j in idx]))
         return blocks
 
+    def global_functions(self, tied: bool, maps=None) -> tuple[GlobalFunctions, list[str], Tie]:
+        """The global rows and objective terms as functions of the free variables of :meth:`tie` (``tied``; else
+        of every variable), their row names and the tie; made once per problem (they do not change with the
+        grid: the holding term reads the end node, which every grid has)."""
+        cache = self.__dict__.setdefault("_global_functions", {})
+        if tied not in cache:
+            x, p = ca.SX.sym("x", self.layout.nx), ca.SX.sym("p", N_PARAMS)
+            glob, names = self.global_terms(x, p, maps, omit=self.tied_blocks() if tied else ())
+            tie = self.tie() if tied else Tie.none(self.layout.nx)
+            cache[tied] = (GlobalFunctions.of(x, p, glob, tie), names, tie)
+        return cache[tied]
+
     def global_terms(self, x: ca.SX, p: ca.SX, maps=None, omit: tuple[str, ...] = ()) -> tuple[GlobalTerms, list[str]]:
         """The rows and objective terms that are not per node, without the blocks ``omit`` (identities of a
         :meth:`tie`); ``maps``: :meth:`node_maps`, when the caller has them (the holding term needs the end
@@ -779,11 +799,8 @@ class LiftProblem:
         the working set ``active`` [rows x nodes] (None: every held row with a finite bound) and, with ``tied``,
         over the free variables of :meth:`tie` only; and the names of its rows (``<node label>:<row>`` then the
         global ones)."""
-        lay = self.layout
-        x = ca.SX.sym("x", lay.nx)
-        p = ca.SX.sym("p", N_PARAMS)
         maps = self.node_maps()
-        glob, glob_names = self.global_terms(x, p, maps, omit=self.tied_blocks() if tied else ())
+        glob, glob_names, tie = self.global_functions(tied, maps)
         nodes = self.node_terms(maps, active)
         nv = self.flavour.nz_variables
         full = node_derivatives(self.node_function, nv, f"{self.name}_node")
@@ -791,9 +808,8 @@ class LiftProblem:
         needed = {n for n, rows in nodes.blocks.items() if np.any(working[np.ix_(rows, ~nodes.full)])}
         blocks = {n: node_derivatives(self.block_function(n), nv, f"{self.name}_{n}") for n in sorted(needed)}
         sv = self.task.solver
-        built = build_nlp(x, p, nodes, glob, ipopt_options(sv, options), full, blocks, f"{self.name}_node",
-                          (2.0 if self.flavour.kind == "sagittal" else 5.0) if sv.progress else None,
-                          self.tie() if tied else None)
+        built = build_nlp(nodes, glob, tie, N_PARAMS, ipopt_options(sv, options), full, blocks, f"{self.name}_node",
+                          (2.0 if self.flavour.kind == "sagittal" else 5.0) if sv.progress else None)
         _, _, _, _, _, _, labels = self.all_nodes(maps)
         names = [f"{labels[k]}:{self.node_names[r]}" for k, r in zip(built.nlp.row_node, built.nlp.row_in_fn,
                                                                        strict=True)] + glob_names

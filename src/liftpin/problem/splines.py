@@ -8,6 +8,7 @@ acceleration zero at ``s = 0`` (likewise at ``s = 1``).
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -39,14 +40,22 @@ def knots(n_ctrl: int) -> np.ndarray:
     return np.concatenate([np.zeros(DEGREE), inner, np.ones(DEGREE)])
 
 
+@functools.cache
+def _basis_splines(n_ctrl: int) -> tuple[BSpline, BSpline, BSpline]:
+    """The basis functions of ``n_ctrl`` control points (column j: the basis function j) and their first and
+    second derivatives, made once."""
+    spl = BSpline(knots(n_ctrl), np.eye(n_ctrl), DEGREE, extrapolate=False)
+    return spl, spl.derivative(1), spl.derivative(2)
+
+
 def basis(n_ctrl: int, s: np.ndarray) -> SplineBasis:
     """Basis matrices at normalised times ``s`` (exact zeros outside each basis function's support)."""
-    t = knots(n_ctrl)
+    if n_ctrl < DEGREE + 1:
+        raise ValueError(f"a cubic B-spline needs at least {DEGREE + 1} control points, got {n_ctrl}")
     s = np.clip(np.asarray(s, dtype=float), 0.0, 1.0)
-    spl = BSpline(t, np.eye(n_ctrl), DEGREE, extrapolate=False)  # column j: the basis function j
     mats = []
-    for nu in range(3):
-        m = np.array(spl.derivative(nu)(s) if nu else spl(s)).reshape(len(s), n_ctrl)
+    for spl in _basis_splines(n_ctrl):
+        m = np.array(spl(s)).reshape(len(s), n_ctrl)
         m[np.abs(m) < 1e-13] = 0.0
         m = np.nan_to_num(m)
         mats.append(m)
