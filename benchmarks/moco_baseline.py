@@ -206,7 +206,11 @@ def main() -> None:
     # model, inverse dynamics, effort; the subject's numbers baked in (Moco gets the strength bounds as numbers)
     prob = LiftProblem(task, subject, load_model("sagittal10", subject), shared=False)
     independent = prob.flavour.independent
-    ends = {f"{label}_posture_rad": {c: float(first.trajectories["q"][k, cols.index(c)]) for c in independent}
+    # clipped to the joint ranges: IPOPT relaxes its bounds by 1e-8 (bound_relax_factor), so an angle at its range
+    # bound may lie outside it by that much, which a fixed posture may not
+    joints = prob.joint_specs
+    ends = {f"{label}_posture_rad": {c: float(np.clip(first.trajectories["q"][k, cols.index(c)], joints[c].lower,
+                                                      joints[c].upper)) for c in independent}
             for label, k in (("start", 0), ("end", -1))}
     task = dataclasses.replace(task, motion=dataclasses.replace(task.motion, **ends))
     runs = [liftpin_run(task, subject, prob, n_ctrl, n_nodes) for n_ctrl, n_nodes in GRIDS]

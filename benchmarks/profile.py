@@ -12,8 +12,8 @@ linear algebra: the KKT factorisations of ``liftpin/kernels/kkt.c``); then the P
 of Eq. 9: a different local optimum passes when its objective is no worse) and the Moco ratio of
 ``benchmarks/moco_baseline.py`` (read from its last ``runs.json``; run that script first, ``make bench`` does).
 
-Run: ``python benchmarks/profile.py [PIPELINE ...] [--readme]``; ``--readme`` rewrites the README block
-``speed`` with the summary.
+Run: ``python benchmarks/profile.py [PIPELINE ...] [--readme]``; ``--readme`` rewrites the block
+``speed`` of README.md and of docs/performance.md with the summary.
 """
 
 from __future__ import annotations
@@ -41,6 +41,7 @@ DEFAULT = ["pipelines/subject8_2d.toml", "pipelines/ayoub1998_sagittal5_16kg.tom
 TARGETS_S = {"subject8_2d": 1.5, "ayoub1998_sagittal5_16kg": 0.5, "subject8_3d": 20.0}  # issue 37
 MOCO_GOAL = 50.0  # issue 37: liftpin >= 50x faster than Moco at the same mesh density
 REFERENCE = REPO / "benchmarks" / "results" / "reference_issue37.json"  # the predictions before issue 37
+DOCS_PAGE = REPO / "docs" / "performance.md"  # its speed block, beside the record of the levers tried
 TRUST_PERCENT = 2.0  # issue 37: W and T within 2 % of the reference, or an objective no worse
 MOCO_RUNS = REPO / "benchmarks" / "out" / "moco" / "runs.json"
 FUNCTIONS = ("nlp_f", "nlp_g", "nlp_grad_f", "nlp_jac_g", "nlp_hess_l", "callback_fun")
@@ -187,6 +188,7 @@ def main() -> None:
     print("\n" + table)
     if args.readme:
         write_block("speed", table)
+        write_block("speed", table, DOCS_PAGE)
 
 
 if __name__ == "__main__":
