@@ -286,9 +286,9 @@ class Solver:
     held to its tolerances.
 
     ``share_structure`` (default) makes the subject's numbers (segment lengths, masses, inertias, strength peaks,
-    foot size) parameters of the compiled node functions, so every subject of one model, sex and age group reuses
-    one compiled library (:mod:`liftpin.problem.parameters`); ``false`` bakes them in (one compile per subject,
-    the behaviour before; kept to measure the difference).
+    foot size) parameters of the node functions, so every subject of one model, sex and age group reuses one set
+    of derivative tapes (:mod:`liftpin.problem.parameters`, :mod:`liftpin.kernels.tape`); ``false`` bakes them
+    in (new tapes per subject, the behaviour before; kept to measure the difference).
 
     Starts (a free lift time, or ``max_weight``): the task is solved from the initial guess at each combination
     of ``initial_weights_N`` [N] (``max_weight`` only; clipped to ``weight_bounds_N``; default: 50 N, or the
@@ -315,7 +315,7 @@ class Solver:
     refine: bool = True
     max_refinements: integer(0, 50) = 20
     check_tolerances: dict[str, number(1e-10, 0.1)] = field(default_factory=dict)  # overrides of each block's own
-    share_structure: bool = True  # subject's numbers as parameters: one compiled library per model structure
+    share_structure: bool = True  # subject's numbers as parameters: one set of tapes per model structure
     initial_lift_times_s: numbers(0.1, 10.0) | None = None  # starts [s]; None: the objective's default
     initial_weights_N: numbers(0.0, 5000.0) | None = None  # noqa: N815 (max_weight starts [N]; None: 50 N)
 
